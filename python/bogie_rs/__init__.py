@@ -1,0 +1,67 @@
+"""bogie_rs: hunting stability of a two-axle railway bogie, with a Rust core.
+
+The model is the 4-DOF bogie of O.T. Sen, "Assessment of a simplified wheel/rail contact
+model and Kalker's linear theory from the perspective of hunting instability", Railway
+Engineering 14 (2021) 87-98, doi:10.47072/demiryolu.860789: lateral displacement and yaw
+of two elastically coupled wheelsets on conical wheels, with linear creep forces.
+
+Quick start::
+
+    >>> import bogie_rs as br
+    >>> p = br.BogieParams()                  # the shipped default set
+    >>> round(br.critical_speed(p), 2)        # m/s
+    59.22
+    >>> br.eigenvalues(p, 60.0).shape         # 8 complex eigenvalues of eq 15
+    (8,)
+
+Units are SI throughout: m, rad, kg, N, s, and speeds in m/s.
+"""
+
+from ._core import __version__
+from .errors import ConvergenceError, InternalError, NonFiniteError, NumericalError
+from .model import (
+    STATE_NAMES,
+    STATE_UNITS,
+    SystemMatrices,
+    eigenvalues,
+    modal_properties,
+    state_matrix,
+    system_matrices,
+)
+from .params import PARAMETERS, BogieParams, ParameterInfo
+from .simulate import DEFAULT_X0, Simulation, simulate
+from .stability import (
+    CriticalMode,
+    HopfPoint,
+    critical_mode,
+    critical_speed,
+    hopf_points,
+    stability_intervals,
+)
+
+__all__ = [
+    "DEFAULT_X0",
+    "PARAMETERS",
+    "STATE_NAMES",
+    "STATE_UNITS",
+    "BogieParams",
+    "ConvergenceError",
+    "CriticalMode",
+    "HopfPoint",
+    "InternalError",
+    "NonFiniteError",
+    "NumericalError",
+    "ParameterInfo",
+    "Simulation",
+    "SystemMatrices",
+    "__version__",
+    "critical_mode",
+    "critical_speed",
+    "eigenvalues",
+    "hopf_points",
+    "modal_properties",
+    "simulate",
+    "stability_intervals",
+    "state_matrix",
+    "system_matrices",
+]

@@ -1,0 +1,63 @@
+"""Argument checks shared by the public functions: clear errors before the Rust core runs."""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from .params import BogieParams
+
+
+def params(p: object, name: str = "params") -> BogieParams:
+    """Accept a :class:`BogieParams` (or a mapping of overrides to the defaults)."""
+    if isinstance(p, BogieParams):
+        return p
+    if isinstance(p, dict):
+        return BogieParams.from_dict(p)
+    raise TypeError(
+        f"{name} must be a BogieParams (or a dict of parameters), got {type(p).__name__}"
+    )
+
+
+def real(name: str, value: object, unit: str) -> float:
+    """A finite real scalar (bools and strings refused)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu":
+            value = value.item()
+        else:
+            raise TypeError(f"{name} must be a real number ({unit}), got {value!r}")
+    v = float(value)  # type: ignore[arg-type]
+    if not math.isfinite(v):
+        raise ValueError(f"{name} = {v!r} is invalid: it must be finite ({unit})")
+    return v
+
+
+def positive(name: str, value: object, unit: str) -> float:
+    """A finite real scalar > 0."""
+    v = real(name, value, unit)
+    if v <= 0.0:
+        raise ValueError(f"{name} = {v!r} is invalid: it must be finite and > 0 ({unit})")
+    return v
+
+
+def speed_array(speeds: object, name: str = "V") -> np.ndarray:
+    """A 1-D float64 array of speeds, each finite and > 0 (m/s)."""
+    try:
+        arr = np.asarray(speeds)
+    except Exception as exc:  # ragged lists and similar
+        raise TypeError(f"{name} must be a 1-D array of speeds in m/s: {exc}") from None
+    if arr.dtype.kind not in "fiu" or arr.dtype == np.bool_:
+        raise TypeError(f"{name} must contain real numbers (m/s), got dtype {arr.dtype}")
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be a scalar or a 1-D array of speeds, got shape {arr.shape}")
+    arr = np.ascontiguousarray(arr, dtype=np.float64)
+    bad = np.flatnonzero(~(np.isfinite(arr) & (arr > 0.0)))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(
+            f"{name}[{i}] = {arr[i]!r} is invalid: speeds must be finite and > 0 (m/s)"
+            + (f" ({bad.size} invalid values)" if bad.size > 1 else "")
+        )
+    return arr

@@ -1,0 +1,273 @@
+"""The ``bogie-rs`` command line.
+
+    bogie-rs critical-speed [--params FILE] [--set NAME=VALUE ...] [--v-max V] [--json]
+    bogie-rs eigen --speeds 55:65:11 [--params FILE] [--set NAME=VALUE ...] [--json]
+    bogie-rs params [--params FILE] [--set NAME=VALUE ...]
+
+Speeds are in m/s; every parameter is in SI units (``bogie-rs params --help`` lists them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .errors import NumericalError
+from .model import eigenvalues, modal_properties
+from .params import PARAMETERS, BogieParams
+from .stability import DEFAULT_V_MAX, critical_mode, hopf_points, stability_intervals
+
+KMH_PER_MS = 3.6
+
+
+def _parse_set(items: Sequence[str]) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise ValueError(f"--set {item!r}: expected NAME=VALUE, e.g. --set k_x=2e6")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise ValueError(f"--set {item!r}: {value!r} is not a number") from None
+    return out
+
+
+def _params(args: argparse.Namespace) -> BogieParams:
+    base = BogieParams.load(args.params) if args.params else BogieParams()
+    changes = _parse_set(args.set)
+    return base.replace(**changes) if changes else base
+
+
+def _parse_speeds(text: str) -> np.ndarray:
+    """``a:b:n`` (n evenly spaced speeds from a to b inclusive), ``a,b,c`` or one number."""
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+            if count < 1:
+                raise ValueError
+            return np.linspace(start, stop, count)
+        return np.array([float(s) for s in text.split(",")])
+    except ValueError:
+        raise ValueError(
+            f"--speeds {text!r}: expected START:STOP:COUNT (e.g. 55:65:11), "
+            "a comma-separated list or one speed, in m/s"
+        ) from None
+
+
+def _json_float(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
+def _cmd_critical_speed(args: argparse.Namespace) -> int:
+    p = _params(args)
+    v_max = args.v_max
+    intervals = stability_intervals(p, v_max)
+    points = hopf_points(p, v_max)
+    mode = critical_mode(p, v_max)
+    vcr = intervals[0][0] if intervals else math.inf
+    if args.json:
+        out: dict[str, Any] = {
+            "critical_speed_m_s": _json_float(vcr),
+            "critical_speed_km_h": _json_float(vcr * KMH_PER_MS),
+            "stable_up_to_v_max": not intervals,
+            "unstable_from_zero": bool(intervals) and intervals[0][0] == 0.0,
+            "v_max_m_s": v_max,
+            "hunting_frequency_hz": mode.frequency if mode else None,
+            "critical_eigenvalue": [mode.eigenvalue.real, mode.eigenvalue.imag] if mode else None,
+            "leading_wheelset": mode.lead if mode else None,
+            "mode_amplitude_front": mode.amplitude_front if mode else None,
+            "mode_amplitude_rear": mode.amplitude_rear if mode else None,
+            "unstable_intervals_m_s": [list(iv) for iv in intervals],
+            "hopf_points": [
+                {
+                    "speed_m_s": h.speed,
+                    "frequency_hz": h.frequency,
+                    "destabilising": h.destabilising,
+                }
+                for h in points
+            ],
+            "params": p.to_dict(),
+        }
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"bogie_rs {__version__}: linear 4-DOF bogie (Sen 2021), simplified contact")
+    print(
+        f"parameters: {args.params or 'built-in default set'}"
+        + (f", with {' '.join(args.set)}" if args.set else "")
+    )
+    if not intervals:
+        kmh = v_max * KMH_PER_MS
+        print(f"stable at every speed up to v_max = {v_max:g} m/s ({kmh:g} km/h): V_cr > v_max")
+    elif vcr == 0.0:
+        print("unstable at arbitrarily low speed: V_cr = 0 (no Hopf point; check det K)")
+    else:
+        print(f"critical speed     V_cr = {vcr:.4f} m/s = {vcr * KMH_PER_MS:.2f} km/h")
+    if mode is not None:
+        print(f"hunting frequency  f    = {mode.frequency:.4f} Hz")
+        print(f"critical mode: {mode.describe()}")
+        amp, ph = mode.amplitude, mode.phase_deg
+        print(
+            "  mode shape |y_f| |y_r| (m), |psi_f| |psi_r| (rad) per unit amplitude: "
+            + ", ".join(f"{a:.3f}" for a in amp)
+        )
+        print("  phases (deg): " + ", ".join(f"{x + 0.0:.1f}" for x in ph))
+    if intervals:
+        spans = ", ".join(f"{a:.4f} - {b:.4f}" for a, b in intervals)
+        print(f"unstable speed ranges in (0, {v_max:g}] m/s: {spans}")
+    if points:
+        print("Hopf points (all modes):")
+        for h in points:
+            kind = "destabilising" if h.destabilising else "restabilising"
+            print(f"  V = {h.speed:10.4f} m/s  f = {h.frequency:8.4f} Hz  {kind}")
+    return 0
+
+
+def _cmd_eigen(args: argparse.Namespace) -> int:
+    p = _params(args)
+    speeds = _parse_speeds(args.speeds)
+    lam = eigenvalues(p, speeds)
+    freq, zeta = modal_properties(lam)
+    if args.json:
+        rows = []
+        for i, v in enumerate(speeds):
+            rows.append(
+                {
+                    "speed_m_s": float(v),
+                    "eigenvalues": [
+                        {
+                            "real_1_s": float(lam[i, j].real),
+                            "imag_1_s": float(lam[i, j].imag),
+                            "frequency_hz": float(freq[i, j]),
+                            "damping_ratio": _json_float(float(zeta[i, j])),
+                        }
+                        for j in range(8)
+                    ],
+                }
+            )
+        print(json.dumps({"params": p.to_dict(), "speeds": rows}, indent=2))
+        return 0
+    print("eigenvalues of A(V) (eq 15), one line per mode (conjugate pairs shown once, Im >= 0)")
+    print(f"{'V (m/s)':>9} {'Re (1/s)':>12} {'Im (1/s)':>12} {'f (Hz)':>9} {'zeta (-)':>10}")
+    for i, v in enumerate(speeds):
+        for j in range(8):
+            if lam[i, j].imag < 0.0:
+                continue
+            flag = "  unstable" if lam[i, j].real > 0 else ""
+            print(
+                f"{v:9.3f} {lam[i, j].real:12.5f} {lam[i, j].imag:12.5f} "
+                f"{freq[i, j]:9.4f} {zeta[i, j]:10.5f}{flag}"
+            )
+    return 0
+
+
+def _cmd_params(args: argparse.Namespace) -> int:
+    p = _params(args)
+    source = args.params or "the built-in default set"
+    sys.stdout.write(p.to_toml(header=f"bogie_rs parameter set, from {source} (SI units)"))
+    return 0
+
+
+def _parameter_help() -> str:
+    width = max(len(i.name) for i in PARAMETERS)
+    lines = ["parameters (SI units):"]
+    lines += [f"  {i.name:<{width}}  {i.unit:<8} {i.description}" for i in PARAMETERS]
+    return "\n".join(lines)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser (exposed for documentation and tests)."""
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "--params", metavar="FILE", help="TOML parameter file (default: built-in set)"
+    )
+    common.add_argument(
+        "--set",
+        metavar="NAME=VALUE",
+        action="append",
+        default=[],
+        help="override one parameter, SI units (repeatable), e.g. --set k_x=2e6",
+    )
+    parser = argparse.ArgumentParser(
+        prog="bogie-rs",
+        description="Hunting stability of a two-axle railway bogie (Sen 2021, 4-DOF linear model).",
+        epilog=_parameter_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"bogie_rs {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    cs = sub.add_parser(
+        "critical-speed",
+        parents=[common],
+        help="critical speed, hunting frequency, critical mode, unstable speed ranges",
+        description="Exact critical speed (no speed grid), hunting frequency, which wheelset "
+        "leads the critical mode, every Hopf point and the unstable speed ranges.",
+    )
+    cs.add_argument(
+        "--v-max",
+        type=float,
+        default=DEFAULT_V_MAX,
+        metavar="V",
+        help="upper end of the speed range, m/s (default %(default)s)",
+    )
+    cs.add_argument("--json", action="store_true", help="print JSON instead of text")
+    cs.set_defaults(func=_cmd_critical_speed)
+
+    ei = sub.add_parser(
+        "eigen",
+        parents=[common],
+        help="eigenvalues (real part, frequency, damping ratio) over speed",
+        description="Eigenvalues of the state matrix A(V) over speed.",
+    )
+    ei.add_argument(
+        "--speeds",
+        default="55:65:11",
+        help="START:STOP:COUNT, a comma-separated list or one speed, m/s (default %(default)s)",
+    )
+    ei.add_argument("--json", action="store_true", help="print JSON instead of text")
+    ei.set_defaults(func=_cmd_eigen)
+
+    pa = sub.add_parser(
+        "params",
+        parents=[common],
+        help="print a parameter set as a commented TOML file",
+        description="Print the parameter set (default, or --params FILE with --set overrides) "
+        "as TOML: bogie-rs params > bogie.toml",
+        epilog=_parameter_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    pa.set_defaults(func=_cmd_params)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``bogie-rs``.
+
+    Returns the exit status: 0 ok, 2 bad input, 3 numerical failure.
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (ValueError, TypeError, OSError) as exc:
+        print(f"bogie-rs: error: {exc}", file=sys.stderr)
+        return 2
+    except NumericalError as exc:
+        print(f"bogie-rs: numerical failure: {exc}", file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

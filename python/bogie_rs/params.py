@@ -1,0 +1,259 @@
+"""Bogie parameters: the paper's symbols, SI units, validation and TOML files.
+
+The table of names, units and allowed ranges lives in the Rust core (one source for both
+languages); :class:`BogieParams` mirrors it field by field, and a test keeps the two in
+step. Defaults are the shipped file ``bogie_rs/data/default_bogie.toml`` (a copy of the
+project's default set; the paper does not publish its own parameter table).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import numbers
+import os
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from . import _core
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+__all__ = ["PARAMETERS", "BogieParams", "ParameterInfo"]
+
+
+class ParameterInfo(NamedTuple):
+    """One row of the parameter table."""
+
+    name: str
+    """The paper's symbol, also the attribute name."""
+    unit: str
+    """SI unit."""
+    description: str
+    """What the parameter is."""
+    allowed: str
+    """The allowed values, in words."""
+
+
+PARAMETERS: tuple[ParameterInfo, ...] = tuple(ParameterInfo(*row) for row in _core.param_table())
+"""The parameter table in canonical order (from the Rust core)."""
+
+_NAMES: tuple[str, ...] = tuple(info.name for info in PARAMETERS)
+_INFO: dict[str, ParameterInfo] = {info.name: info for info in PARAMETERS}
+
+
+def _read_default_file() -> dict[str, float]:
+    text = resources.files("bogie_rs").joinpath("data/default_bogie.toml").read_text("utf-8")
+    data = tomllib.loads(text)
+    return {name: float(data[name]) for name in _NAMES}
+
+
+_DEFAULTS = _read_default_file()
+
+
+def _default(name: str) -> Any:
+    return field(default=_DEFAULTS[name], metadata={"unit": _INFO[name].unit})
+
+
+def _unknown_name_error(names: list[str], where: str) -> ValueError:
+    hints = []
+    for name in names:
+        close = difflib.get_close_matches(name, _NAMES, n=1)
+        hints.append(f"{name!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+    return ValueError(
+        f"unknown parameter name(s) {', '.join(hints)} in {where}; "
+        f"known parameters: {', '.join(_NAMES)}"
+    )
+
+
+def _as_float(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(
+            f"parameter {name} must be a real number ({_INFO[name].unit}), "
+            f"got {value!r} of type {type(value).__name__}"
+        )
+    return float(value)
+
+
+@dataclass(frozen=True, slots=True)
+class BogieParams:
+    """Parameters of the two-axle bogie of Sen (2021), figure 1, in SI units.
+
+    Every field is the paper's symbol. Construction validates: each value must be a real
+    number (``TypeError`` otherwise) within its allowed range (``ValueError`` naming the
+    parameter, its value and the range). Instances are immutable; use :meth:`replace`.
+
+    Examples
+    --------
+    >>> from bogie_rs import BogieParams
+    >>> p = BogieParams()                 # the shipped default set
+    >>> stiff = p.replace(k_x=2e6)        # a modified copy
+    >>> stiff.k_x
+    2000000.0
+    """
+
+    m_f: float = _default("m_f")
+    """Front wheelset mass, kg."""
+    m_r: float = _default("m_r")
+    """Rear wheelset mass, kg."""
+    I_f: float = _default("I_f")
+    """Front wheelset yaw inertia, kg m^2."""
+    I_r: float = _default("I_r")
+    """Rear wheelset yaw inertia, kg m^2."""
+    k_x: float = _default("k_x")
+    """Axlebox longitudinal stiffness (per axlebox), N/m."""
+    k_y: float = _default("k_y")
+    """Axlebox lateral stiffness (per axlebox), N/m."""
+    c_x: float = _default("c_x")
+    """Axlebox longitudinal damping, N s/m."""
+    c_y: float = _default("c_y")
+    """Axlebox lateral damping, N s/m."""
+    k_s: float = _default("k_s")
+    """Shear stiffness between the wheelsets, N/m."""
+    c_s: float = _default("c_s")
+    """Shear damping between the wheelsets, N s/m."""
+    K_b: float = _default("K_b")
+    """Bending stiffness between the wheelsets, N m/rad."""
+    s: float = _default("s")
+    """Track width (distance between the contact points), m."""
+    s_a: float = _default("s_a")
+    """Half the distance between the axleboxes, m."""
+    l: float = _default("l")  # noqa: E741 - the paper's symbol for the wheelbase
+    """Wheelbase, m."""
+    r0: float = _default("r0")
+    """Nominal rolling radius, m."""
+    delta0: float = _default("delta0")
+    """Nominal conicity, -."""
+    Q: float = _default("Q")
+    """Normal load per wheel, N."""
+    mu_x: float = _default("mu_x")
+    """Longitudinal adhesion coefficient of the simplified contact (eq 6a), -."""
+    mu_y: float = _default("mu_y")
+    """Lateral adhesion coefficient of the simplified contact (eq 6b), -."""
+    E: float = _default("E")
+    """Young's modulus of wheel and rail, Pa."""
+    nu: float = _default("nu")
+    """Poisson's ratio of wheel and rail, -."""
+    rail_head_radius: float = _default("rail_head_radius")
+    """Transverse radius of the rail head, m."""
+
+    def __post_init__(self) -> None:
+        for name in _NAMES:
+            object.__setattr__(self, name, _as_float(name, getattr(self, name)))
+        _core.check_params(self.to_array())
+
+    # -- conversions ---------------------------------------------------------------------
+
+    def to_array(self) -> np.ndarray:
+        """The values as a float64 array of shape (22,), in the order of :data:`PARAMETERS`."""
+        return np.array([getattr(self, name) for name in _NAMES], dtype=np.float64)
+
+    def to_dict(self) -> dict[str, float]:
+        """The values as a plain ``{name: value}`` dict (SI units), in canonical order."""
+        return {name: getattr(self, name) for name in _NAMES}
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, object]) -> BogieParams:
+        """Parameters from a mapping; names not given keep their defaults.
+
+        Raises ``ValueError`` for unknown names (with the closest known name suggested).
+        """
+        unknown = [k for k in values if k not in _INFO]
+        if unknown:
+            raise _unknown_name_error([str(k) for k in unknown], "from_dict()")
+        return cls(**values)  # type: ignore[arg-type]
+
+    def replace(self, **changes: object) -> BogieParams:
+        """A copy with some parameters changed (validated like the constructor)."""
+        unknown = [k for k in changes if k not in _INFO]
+        if unknown:
+            raise _unknown_name_error(unknown, "replace()")
+        return dataclasses.replace(self, **changes)  # type: ignore[arg-type]
+
+    @staticmethod
+    def names() -> tuple[str, ...]:
+        """All parameter names in canonical order."""
+        return _NAMES
+
+    @staticmethod
+    def info(name: str) -> ParameterInfo:
+        """Unit, description and allowed range of one parameter."""
+        try:
+            return _INFO[name]
+        except KeyError:
+            raise _unknown_name_error([name], "info()") from None
+
+    # -- files -----------------------------------------------------------------------------
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> BogieParams:
+        """Read a TOML parameter file (flat ``name = value`` lines; missing names keep
+        their defaults).
+
+        Errors name the file and the line (syntax) or the key (unknown name, wrong type,
+        value out of range). Nothing in the file is executed.
+        """
+        path = Path(path)
+        try:
+            with path.open("rb") as fh:
+                data = tomllib.load(fh)
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"{path}: not a valid TOML file: {exc}") from None
+        except UnicodeDecodeError as exc:
+            raise ValueError(f"{path}: not a valid TOML file: {exc}") from None
+        non_numbers = [k for k, v in data.items() if k in _INFO and isinstance(v, Mapping | list)]
+        if non_numbers:
+            raise TypeError(
+                f"{path}: key {non_numbers[0]!r} must be a number, not a table or array"
+            )
+        try:
+            return cls.from_dict(data)
+        except (TypeError, ValueError) as exc:
+            raise type(exc)(f"{path}: {exc}") from None
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the parameters as a commented TOML file that :meth:`load` reads back exactly."""
+        Path(path).write_text(self.to_toml(), encoding="utf-8")
+
+    def to_toml(self, header: str | None = None) -> str:
+        """The parameters as TOML text, one commented line per parameter (values round-trip
+        exactly)."""
+        lines = [
+            f"# {header}" if header else "# bogie_rs parameter set (SI units)",
+            "# Symbols as in Sen (2021), doi:10.47072/demiryolu.860789.",
+            "",
+        ]
+        width = max(len(n) for n in _NAMES)
+        for info in PARAMETERS:
+            value = getattr(self, info.name)
+            lines.append(f"{info.name:<{width}} = {value!r:<14} # {info.unit}, {info.description}")
+        return "\n".join(lines) + "\n"
+
+    def __repr__(self) -> str:
+        changed = {n: getattr(self, n) for n in _NAMES if getattr(self, n) != _DEFAULTS[n]}
+        if not changed:
+            return "BogieParams()  # default set"
+        inner = ", ".join(f"{k}={v!r}" for k, v in changed.items())
+        return f"BogieParams({inner})"
+
+
+def _check_table_matches_dataclass() -> None:
+    fields = tuple(f.name for f in dataclasses.fields(BogieParams))
+    if fields != _NAMES:  # pragma: no cover - a build inconsistency
+        raise ImportError(f"BogieParams fields {fields} differ from the core's table {_NAMES}")
+    for name in _NAMES:
+        if not math.isfinite(_DEFAULTS[name]):  # pragma: no cover
+            raise ImportError(f"default {name} is not finite")
+
+
+_check_table_matches_dataclass()

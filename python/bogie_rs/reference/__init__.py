@@ -1,0 +1,52 @@
+"""Independent pure-NumPy reference implementation ("oracle") of the seed paper's model.
+
+This subpackage re-derives the linear (simplified-contact) two-axle bogie model of
+O.T. Sen (2021), doi:10.47072/demiryolu.860789 -- eqs 1-10 and 15 -- directly from
+the paper and ``MODEL_NOTES.md``, without using any other part of ``bogie_rs``.
+It is used only as a test oracle for the Rust core: it is written to be read next
+to the paper (equation numbers in comments, units in docstrings), and is slow.
+Do not use it in production code.
+
+See :mod:`bogie_rs.reference.linear` for conventions (coordinate order, wheel
+numbering, ``C(V) = C0 + C1 / V``).
+"""
+
+from bogie_rs.reference.linear import (
+    BogieParameters,
+    creep_forces,
+    creepages,
+    critical_speed,
+    damping_matrices,
+    damping_matrix,
+    eigenvalues,
+    expm,
+    mass_matrix,
+    max_real_part,
+    residual,
+    simulate_analytic,
+    simulate_rk4,
+    speed_grid,
+    stability_intervals,
+    state_matrix,
+    stiffness_matrix,
+)
+
+__all__ = [
+    "BogieParameters",
+    "creep_forces",
+    "creepages",
+    "critical_speed",
+    "damping_matrices",
+    "damping_matrix",
+    "eigenvalues",
+    "expm",
+    "mass_matrix",
+    "max_real_part",
+    "residual",
+    "simulate_analytic",
+    "simulate_rk4",
+    "speed_grid",
+    "stability_intervals",
+    "state_matrix",
+    "stiffness_matrix",
+]

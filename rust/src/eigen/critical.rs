@@ -1,0 +1,436 @@
+//! Exact Hopf points, stability intervals and the critical speed.
+//!
+//! With `u = 1/V` the state matrix is affine, `A = A0 + u A1`, so stability can only change
+//! where an eigenvalue pair `lambda_i + lambda_j = 0` sits on the imaginary axis (Hopf
+//! points; MODEL_NOTES). Those speeds are the real roots of
+//! `det(2A (.) I) = 0`, where `2A (.) I` is the bialternate product (Guckenheimer, Myers &
+//! Sturmfels 1997), whose eigenvalues are the sums `lambda_i + lambda_j, i < j`. Because the
+//! bialternate product is linear in `A`, `V L(A(V)) = V L0 + L1` is a 28 x 28 matrix pencil
+//! in `V`; its finite real eigenvalues contain every Hopf speed, with no speed grid.
+//!
+//! The pencil is solved as an ordinary eigenproblem after a shift: with `B = L(A(V0))`
+//! invertible and `nu` an eigenvalue of `B^-1 L0`, the roots are `V = V0 (1 - 1/nu)`
+//! (infinite roots, `nu = 0`, appear when the suspension is undamped). Candidates also
+//! include neutral saddles (`lambda, -lambda` real) and pairs off the imaginary axis;
+//! each is checked on the 8 x 8 problem, and each Hopf speed is polished with Brent's
+//! method on the real part of the crossing eigenvalue, to rounding. Stability between
+//! consecutive candidates is constant; it is decided from the spectral abscissa at the
+//! midpoint of each segment.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::eigen::{eigenvalues, eigenvalues8};
+use crate::error::{BogieError, Result};
+use crate::model::{Mat8, StateMatrices};
+use crate::roots::brent;
+
+/// A speed where a complex pair of eigenvalues crosses the imaginary axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HopfPoint {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// The crossing eigenvalue (imaginary part > 0) at that speed, 1/s.
+    pub eigenvalue: Complex64,
+    /// True if the pair moves into the right half-plane as the speed increases.
+    pub destabilising: bool,
+}
+
+impl HopfPoint {
+    /// The frequency of the crossing mode, Hz.
+    pub fn frequency(&self) -> f64 {
+        self.eigenvalue.im / (2.0 * std::f64::consts::PI)
+    }
+}
+
+/// All stability information on the speed range `(0, v_max]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityAnalysis {
+    /// The upper end of the range searched, m/s.
+    pub v_max: f64,
+    /// Every Hopf crossing in `(0, v_max]`, by increasing speed (any mode, also while another
+    /// mode is already unstable).
+    pub hopf_points: Vec<HopfPoint>,
+    /// The speed intervals `(start, end)` in which some eigenvalue has a positive real part,
+    /// by increasing speed; `start = 0` if unstable at arbitrarily low speed, `end = v_max` if
+    /// still unstable at `v_max`.
+    pub intervals: Vec<(f64, f64)>,
+}
+
+impl StabilityAnalysis {
+    /// The critical speed (MODEL_NOTES): the start of the first unstable interval; 0 if
+    /// unstable at arbitrarily low speed, infinity if stable up to `v_max`. m/s.
+    pub fn critical_speed(&self) -> f64 {
+        self.intervals.first().map_or(f64::INFINITY, |iv| iv.0)
+    }
+
+    /// The Hopf point at the critical speed, if the critical speed is one (finite, > 0).
+    pub fn critical_hopf(&self) -> Option<&HopfPoint> {
+        let vcr = self.critical_speed();
+        self.hopf_points.iter().find(|h| h.speed == vcr)
+    }
+}
+
+/// The bialternate product `2A (.) I` of an n x n matrix: n(n-1)/2 square, with
+/// eigenvalues `lambda_i + lambda_j` (i < j).
+///
+/// On the basis `e_p ^ e_q` (p > q), `(A (x) I + I (x) A)` acting on `e_r ^ e_s` has the
+/// coefficient `d_sq a_pr - d_sp a_qr + d_rp a_qs - d_rq a_ps` on `e_p ^ e_q`.
+pub fn bialternate_sum(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.nrows();
+    let pairs: Vec<(usize, usize)> = (0..n).flat_map(|p| (0..p).map(move |q| (p, q))).collect();
+    let m = pairs.len();
+    DMatrix::from_fn(m, m, |row, col| {
+        let (p, q) = pairs[row];
+        let (r, s) = pairs[col];
+        let mut v = 0.0;
+        if s == q {
+            v += a[(p, r)];
+        }
+        if s == p {
+            v -= a[(q, r)];
+        }
+        if r == p {
+            v += a[(q, s)];
+        }
+        if r == q {
+            v -= a[(p, s)];
+        }
+        v
+    })
+}
+
+fn to_dmatrix(m: &Mat8) -> DMatrix<f64> {
+    DMatrix::from_iterator(8, 8, m.iter().copied())
+}
+
+/// The spectral abscissa (largest real part of the eigenvalues) of `A(V)`, 1/s.
+pub fn max_real_part(sm: &StateMatrices, v: f64) -> Result<f64> {
+    Ok(eigenvalues8(&sm.at(v))?[0].re)
+}
+
+/// Shifts tried for the pencil: fractions of `v_max`, chosen to be unlikely Hopf speeds.
+const SHIFT_FRACTIONS: [f64; 6] = [
+    0.5,
+    0.6180339887,
+    0.3819660113,
+    0.7548776662,
+    0.2679491924,
+    0.9,
+];
+
+/// The candidate Hopf speeds in `(0, v_max]`: the real roots of `det L(A(V)) = 0`.
+///
+/// A superset: neutral saddles, pairs off the axis and near-double (tangential) roots are
+/// included; [`stability_analysis`] sorts them out.
+pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
+    let l0 = bialternate_sum(&to_dmatrix(&sm.a0));
+    let l1 = bialternate_sum(&to_dmatrix(&sm.a1));
+    let scale = l0.amax().max(l1.amax() / v_max).max(f64::MIN_POSITIVE);
+    for frac in SHIFT_FRACTIONS {
+        let v0 = frac * v_max;
+        let b = &l0 + &l1 * (1.0 / v0);
+        let lu = b.clone().lu();
+        // Reject a shift that is (nearly) a root itself: B would be singular.
+        let u = lu.u();
+        let pivots = u.diagonal().map(f64::abs);
+        if pivots.min() <= 1e-12 * pivots.max().max(scale * 1e-300) {
+            continue;
+        }
+        let Some(n) = lu.solve(&l0) else { continue };
+        let nus = eigenvalues(&n)?;
+        let numax = nus.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let mut out: Vec<f64> = Vec::new();
+        for nu in nus {
+            if nu.norm() <= 1e-13 * numax {
+                continue; // an infinite root (V = inf): undamped suspension
+            }
+            let v = Complex64::new(v0, 0.0) * (Complex64::new(1.0, 0.0) - nu.inv());
+            // Simple real roots come out real; double (tangential) roots split by ~sqrt(eps).
+            let real = v.im.abs() <= 1e-6 * v0.max(v.re.abs());
+            if real && v.re > 0.0 && v.re <= v_max * (1.0 + 1e-9) {
+                out.push(v.re.min(v_max));
+            }
+        }
+        out.sort_by(f64::total_cmp);
+        out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+        return Ok(out);
+    }
+    Err(BogieError::NoConvergence {
+        what: format!("finding a regular shift of the Hopf pencil on (0, {v_max}] m/s"),
+        max_iterations: SHIFT_FRACTIONS.len(),
+    })
+}
+
+/// The eigenvalue of `a` with positive imaginary part nearest to `target`.
+fn nearest_upper(a: &Mat8, target: Complex64) -> Result<Option<Complex64>> {
+    let ev = eigenvalues8(a)?;
+    Ok(ev
+        .iter()
+        .filter(|z| z.im > 0.0)
+        .min_by(|x, y| (**x - target).norm().total_cmp(&(**y - target).norm()))
+        .copied())
+}
+
+/// Checks a candidate speed for a Hopf crossing and polishes it.
+///
+/// `lo` and `hi` bound the search (the neighbouring candidates' midpoints).
+fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<HopfPoint>> {
+    let a = sm.at(v);
+    let ev = eigenvalues8(&a)?;
+    let scale = a.amax().max(1.0);
+    // The eigenvalue nearest the imaginary axis among those with Im > 0.
+    let Some(start) = ev
+        .iter()
+        .filter(|z| z.im > 1e-9 * scale)
+        .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
+        .copied()
+    else {
+        return Ok(None); // only real eigenvalues: a neutral saddle
+    };
+    if start.re.abs() > 1e-5 * start.norm().max(1e-3 * scale) {
+        return Ok(None); // lambda_i + lambda_j = 0 off the imaginary axis
+    }
+    // Real part of the eigenvalue tracked from `start` (nearest in the complex plane).
+    let tracked = |speed: f64| -> Result<f64> {
+        Ok(nearest_upper(&sm.at(speed), Complex64::new(0.0, start.im))?.map_or(f64::NAN, |z| z.re))
+    };
+    let mut h = 1e-7 * v;
+    loop {
+        let (a_, b_) = ((v - h).max(lo), (v + h).min(hi));
+        let (fa, fb) = (tracked(a_)?, tracked(b_)?);
+        if fa.is_finite() && fb.is_finite() && (fa <= 0.0) != (fb <= 0.0) {
+            let speed = brent(&tracked, a_, b_, fa, fb, 0.0)?;
+            let eigenvalue =
+                nearest_upper(&sm.at(speed), Complex64::new(0.0, start.im))?.unwrap_or(start);
+            return Ok(Some(HopfPoint {
+                speed,
+                eigenvalue,
+                destabilising: fb > 0.0,
+            }));
+        }
+        if (a_ <= lo && b_ >= hi) || h > 1e-2 * v {
+            return Ok(None); // a touch (tangency) or no crossing at all
+        }
+        h *= 10.0;
+    }
+}
+
+/// Whether the state matrix has an eigenvalue with a (numerically) positive real part.
+///
+/// Real parts within `1e-13 max|A|` of zero are rounding noise and count as neutral.
+fn is_unstable(sm: &StateMatrices, v: f64) -> Result<bool> {
+    let a = sm.at(v);
+    Ok(eigenvalues8(&a)?[0].re > 1e-13 * a.amax())
+}
+
+/// Hopf points, unstable intervals and thus the critical speed on `(0, v_max]`.
+///
+/// Exact in the sense that no speed grid is involved: every real root of the bialternate
+/// pencil is examined, and speeds are polished to rounding.
+pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAnalysis> {
+    if !(v_max.is_finite() && v_max > 0.0) {
+        return Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"));
+    }
+    let candidates = hopf_candidates(sm, v_max)?;
+    // Search windows: halfway to the neighbouring candidates.
+    let mut hopf_points = Vec::new();
+    let mut boundaries = Vec::with_capacity(candidates.len());
+    for (i, &v) in candidates.iter().enumerate() {
+        let lo = if i == 0 {
+            0.5 * v
+        } else {
+            0.5 * (v + candidates[i - 1])
+        };
+        let hi = if i + 1 == candidates.len() {
+            v + 0.5 * (v_max - v).max(1e-3 * v)
+        } else {
+            0.5 * (v + candidates[i + 1])
+        };
+        match polish_hopf(sm, v, lo, hi)? {
+            Some(hp) => {
+                boundaries.push(hp.speed);
+                if hp.speed <= v_max {
+                    hopf_points.push(hp);
+                }
+            }
+            None => boundaries.push(v),
+        }
+    }
+    boundaries.retain(|&b| b < v_max);
+    // Segments (0, b0), (b0, b1), ..., (b_last, v_max]; one sample each.
+    let mut edges = Vec::with_capacity(boundaries.len() + 2);
+    edges.push(0.0);
+    edges.extend_from_slice(&boundaries);
+    edges.push(v_max);
+    let n_seg = edges.len() - 1;
+    let samples: Vec<f64> = (0..n_seg)
+        .map(|k| {
+            if k + 1 == n_seg && edges[k] < v_max {
+                0.5 * (edges[k] + v_max)
+            } else {
+                0.5 * (edges[k] + edges[k + 1])
+            }
+        })
+        .collect();
+    let unstable: Vec<bool> = samples
+        .iter()
+        .map(|&v| {
+            if v > 0.0 {
+                is_unstable(sm, v)
+            } else {
+                Ok(false)
+            }
+        })
+        .collect::<Result<_>>()?;
+
+    let mut intervals: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<f64> = None;
+    for k in 0..n_seg {
+        match (open, unstable[k]) {
+            (None, true) => {
+                open = Some(if k == 0 {
+                    0.0
+                } else {
+                    exact_boundary(sm, &hopf_points, edges[k], samples[k - 1], samples[k])?
+                })
+            }
+            (Some(start), false) => {
+                let end = exact_boundary(sm, &hopf_points, edges[k], samples[k - 1], samples[k])?;
+                intervals.push((start, end));
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(start) = open {
+        intervals.push((start, v_max));
+    }
+    Ok(StabilityAnalysis {
+        v_max,
+        hopf_points,
+        intervals,
+    })
+}
+
+/// A boundary between a stable and an unstable segment: the Hopf point if one was
+/// verified there, else the sign change of the spectral abscissa between the samples.
+fn exact_boundary(
+    sm: &StateMatrices,
+    hopf: &[HopfPoint],
+    edge: f64,
+    left: f64,
+    right: f64,
+) -> Result<f64> {
+    if hopf.iter().any(|h| h.speed == edge) {
+        return Ok(edge);
+    }
+    let g = |v: f64| max_real_part(sm, v);
+    let (gl, gr) = (g(left)?, g(right)?);
+    if (gl <= 0.0) == (gr <= 0.0) {
+        return Ok(edge);
+    }
+    brent(g, left, right, gl, gr, 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::BogieParams;
+
+    #[test]
+    fn bialternate_eigenvalues_are_pairwise_sums() {
+        let a = DMatrix::from_fn(5, 5, |i, j| {
+            ((i * 7 + j * 3) % 5) as f64 - 2.0 + if i == j { i as f64 } else { 0.0 }
+        });
+        let ev = eigenvalues(&a).unwrap();
+        let mut sums: Vec<Complex64> = Vec::new();
+        for i in 0..5 {
+            for j in 0..i {
+                sums.push(ev[i] + ev[j]);
+            }
+        }
+        let bev = eigenvalues(&bialternate_sum(&a)).unwrap();
+        assert_eq!(bev.len(), 10);
+        for s in &sums {
+            let d = bev
+                .iter()
+                .map(|z| (z - s).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 1e-9, "sum {s} not found");
+        }
+    }
+
+    #[test]
+    fn default_set_critical_speed_is_about_59_2() {
+        let p = BogieParams::default();
+        let sm = simplified_state_matrices(&p);
+        let sa = stability_analysis(&sm, 300.0).unwrap();
+        let vcr = sa.critical_speed();
+        assert!((vcr - 59.22).abs() < 0.05, "V_cr = {vcr}");
+        // The spectral abscissa changes sign at V_cr to rounding.
+        assert!(max_real_part(&sm, vcr * (1.0 - 1e-9)).unwrap() < 0.0);
+        assert!(max_real_part(&sm, vcr * (1.0 + 1e-9)).unwrap() > 0.0);
+        let h = sa.critical_hopf().expect("V_cr is a Hopf point");
+        assert!(h.destabilising);
+        assert!((h.frequency() - 5.84).abs() < 0.05, "f = {}", h.frequency());
+    }
+
+    /// Spectral abscissa on a dense grid: every sign change must lie in a reported
+    /// interval boundary's neighbourhood, and every interval must be unstable inside.
+    fn check_against_sweep(p: &BogieParams, v_max: f64, n: usize) {
+        let sm = simplified_state_matrices(p);
+        let sa = stability_analysis(&sm, v_max).unwrap();
+        let unstable_at = |v: f64| sa.intervals.iter().any(|&(a, b)| v > a && v < b);
+        for k in 1..=n {
+            let v = v_max * k as f64 / n as f64;
+            let near_edge = sa
+                .intervals
+                .iter()
+                .any(|&(a, b)| (v - a).abs() < 1e-6 * v_max || (v - b).abs() < 1e-6 * v_max);
+            if near_edge {
+                continue;
+            }
+            let g = max_real_part(&sm, v).unwrap();
+            if g.abs() < 1e-9 {
+                continue;
+            }
+            assert_eq!(
+                g > 0.0,
+                unstable_at(v),
+                "V = {v}: g = {g}, intervals {:?}",
+                sa.intervals
+            );
+        }
+    }
+
+    #[test]
+    fn default_set_matches_a_dense_sweep() {
+        check_against_sweep(&BogieParams::default(), 300.0, 3000);
+    }
+
+    #[test]
+    fn random_sets_match_a_dense_sweep() {
+        let mut state = 987654321_u64;
+        let mut unif = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let base = BogieParams::default();
+        for _ in 0..25 {
+            let mut a = base.to_array();
+            for (i, x) in a.iter_mut().enumerate().take(19) {
+                // Log-uniform factor in [1/4, 4] on every model parameter.
+                let f = 4f64.powf(2.0 * unif() - 1.0);
+                if i != 12 {
+                    *x *= f;
+                }
+            }
+            let p = BogieParams::from_array(&a);
+            check_against_sweep(&p, 300.0, 600);
+        }
+    }
+}

@@ -1,0 +1,325 @@
+//! A balanced, capped eigenvalue routine for small real nonsymmetric matrices.
+//!
+//! Three classical steps (Wilkinson & Reinsch, Handbook for Automatic Computation II):
+//! 1. balancing by powers of two (exact similarity, Parlett-Reinsch);
+//! 2. reduction to upper Hessenberg form by Householder reflections;
+//! 3. the Francis double-shift QR iteration on the Hessenberg matrix, with the classical
+//!    exceptional shifts after 10 and 20 iterations without deflation, and a hard cap of
+//!    [`MAX_ITERATIONS_PER_EIGENVALUE`] iterations per eigenvalue.
+//!
+//! nalgebra's Schur iteration has no exceptional shifts: it stalls on matrices such as a
+//! cyclic permutation (every eigenvalue on the unit circle) and, without a cap, loops
+//! forever. This routine converges on those and reports non-convergence as an error.
+//!
+//! Matrices are dense, row-major `n x n` slices.
+
+use num_complex::Complex64;
+
+use crate::error::{BogieError, Result};
+
+/// Iterations allowed for one eigenvalue (or pair) to deflate, as in EISPACK's `hqr`.
+pub const MAX_ITERATIONS_PER_EIGENVALUE: usize = 30;
+const MAX_BALANCE_SWEEPS: usize = 100;
+
+#[inline]
+fn at(a: &[f64], n: usize, i: usize, j: usize) -> f64 {
+    a[i * n + j]
+}
+
+/// Balances the row-major `n x n` matrix in place by a diagonal similarity of powers of
+/// two, at most `MAX_BALANCE_SWEEPS` sweeps. The eigenvalues do not change.
+pub fn balance(a: &mut [f64], n: usize) {
+    for _ in 0..MAX_BALANCE_SWEEPS {
+        let mut converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += at(a, n, j, i).abs();
+                    r += at(a, n, i, j).abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            // Bounded: finite doubles differ by at most 2^2100.
+            while c < r / 2.0 && f < 1e300 {
+                c *= 2.0;
+                r /= 2.0;
+                f *= 2.0;
+            }
+            while c >= r * 2.0 && f > 1e-300 {
+                c /= 2.0;
+                r *= 2.0;
+                f /= 2.0;
+            }
+            if c + r < 0.95 * s {
+                converged = false;
+                for j in 0..n {
+                    a[j * n + i] *= f;
+                    a[i * n + j] /= f;
+                }
+            }
+        }
+        if converged {
+            return;
+        }
+    }
+}
+
+/// Reduces the row-major matrix to upper Hessenberg form in place (Householder
+/// similarity transformations); entries below the subdiagonal are set to zero.
+pub fn hessenberg(a: &mut [f64], n: usize) {
+    let mut v = vec![0.0; n];
+    for k in 0..n.saturating_sub(2) {
+        // Reflector that zeroes a[k+2.., k].
+        let mut alpha = 0.0;
+        for i in (k + 1)..n {
+            alpha += at(a, n, i, k) * at(a, n, i, k);
+        }
+        let norm = alpha.sqrt();
+        if norm == 0.0 {
+            continue;
+        }
+        let x0 = at(a, n, k + 1, k);
+        let beta = if x0 >= 0.0 { -norm } else { norm };
+        // v = x - beta e1, H = I - 2 v v^T / (v^T v)
+        for i in (k + 1)..n {
+            v[i] = at(a, n, i, k);
+        }
+        v[k + 1] -= beta;
+        let vtv: f64 = ((k + 1)..n).map(|i| v[i] * v[i]).sum();
+        if vtv == 0.0 {
+            continue;
+        }
+        let tau = 2.0 / vtv;
+        // A <- H A (rows k+1..n), all columns k..n
+        for j in k..n {
+            let mut dot = 0.0;
+            for i in (k + 1)..n {
+                dot += v[i] * at(a, n, i, j);
+            }
+            let f = tau * dot;
+            for i in (k + 1)..n {
+                a[i * n + j] -= f * v[i];
+            }
+        }
+        // A <- A H (columns k+1..n), all rows
+        for i in 0..n {
+            let mut dot = 0.0;
+            for j in (k + 1)..n {
+                dot += at(a, n, i, j) * v[j];
+            }
+            let f = tau * dot;
+            for j in (k + 1)..n {
+                a[i * n + j] -= f * v[j];
+            }
+        }
+        a[(k + 1) * n + k] = beta;
+        for i in (k + 2)..n {
+            a[i * n + k] = 0.0;
+        }
+    }
+}
+
+/// Eigenvalues of an upper Hessenberg matrix (destroyed) by the Francis double-shift QR
+/// iteration. At most [`MAX_ITERATIONS_PER_EIGENVALUE`] iterations per deflation.
+pub fn hessenberg_eigenvalues(h: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
+    let mut out = Vec::with_capacity(n);
+    if n == 0 {
+        return Ok(out);
+    }
+    let norm: f64 = (0..n)
+        .flat_map(|i| (i.saturating_sub(1)..n).map(move |j| (i, j)))
+        .map(|(i, j)| at(h, n, i, j).abs())
+        .sum();
+    let idx = |i: usize, j: usize| i * n + j;
+    let mut shift_total = 0.0;
+    let mut nn = n as isize - 1;
+    while nn >= 0 {
+        let mut its = 0;
+        loop {
+            let nu = nn as usize;
+            // Look for a single small subdiagonal element.
+            let mut l = nu;
+            while l >= 1 {
+                let mut s = h[idx(l - 1, l - 1)].abs() + h[idx(l, l)].abs();
+                if s == 0.0 {
+                    s = norm;
+                }
+                if h[idx(l, l - 1)].abs() <= f64::EPSILON * s {
+                    h[idx(l, l - 1)] = 0.0;
+                    break;
+                }
+                l -= 1;
+            }
+            let x = h[idx(nu, nu)];
+            if l == nu {
+                // One real root.
+                out.push(Complex64::new(x + shift_total, 0.0));
+                nn -= 1;
+                break;
+            }
+            let y = h[idx(nu - 1, nu - 1)];
+            let w = h[idx(nu, nu - 1)] * h[idx(nu - 1, nu)];
+            if l == nu - 1 {
+                // A 2 x 2 block: two real roots or a conjugate pair.
+                let p = 0.5 * (y - x);
+                let q = p * p + w;
+                let z = q.abs().sqrt();
+                let xs = x + shift_total;
+                if q >= 0.0 {
+                    let z = p + z.copysign(p);
+                    let r1 = xs + z;
+                    let r2 = if z != 0.0 { xs - w / z } else { r1 };
+                    out.push(Complex64::new(r1, 0.0));
+                    out.push(Complex64::new(r2, 0.0));
+                } else {
+                    out.push(Complex64::new(xs + p, z));
+                    out.push(Complex64::new(xs + p, -z));
+                }
+                nn -= 2;
+                break;
+            }
+            if its == MAX_ITERATIONS_PER_EIGENVALUE {
+                return Err(BogieError::NoConvergence {
+                    what: format!(
+                        "the QR iteration for eigenvalue {} of a {n}x{n} matrix",
+                        n - nu
+                    ),
+                    max_iterations: MAX_ITERATIONS_PER_EIGENVALUE,
+                });
+            }
+            let (mut x, mut y, mut w) = (x, y, w);
+            if its == 10 || its == 20 {
+                // Exceptional shift: breaks the cycles that plain Francis steps can enter.
+                shift_total += x;
+                for i in 0..=nu {
+                    h[idx(i, i)] -= x;
+                }
+                let s = h[idx(nu, nu - 1)].abs() + h[idx(nu - 1, nu - 2)].abs();
+                x = 0.75 * s;
+                y = x;
+                w = -0.4375 * s * s;
+            }
+            its += 1;
+            // Form the shift and look for two consecutive small subdiagonal elements.
+            let mut m = nu - 2;
+            let (mut p, mut q, mut r);
+            loop {
+                let z = h[idx(m, m)];
+                let rr = x - z;
+                let ss = y - z;
+                p = (rr * ss - w) / h[idx(m + 1, m)] + h[idx(m, m + 1)];
+                q = h[idx(m + 1, m + 1)] - z - rr - ss;
+                r = h[idx(m + 2, m + 1)];
+                let s = p.abs() + q.abs() + r.abs();
+                p /= s;
+                q /= s;
+                r /= s;
+                if m == l {
+                    break;
+                }
+                let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs());
+                let v =
+                    p.abs() * (h[idx(m - 1, m - 1)].abs() + z.abs() + h[idx(m + 1, m + 1)].abs());
+                if u <= f64::EPSILON * v {
+                    break;
+                }
+                m -= 1;
+            }
+            for i in (m + 2)..=nu {
+                h[idx(i, i - 2)] = 0.0;
+                if i != m + 2 {
+                    h[idx(i, i - 3)] = 0.0;
+                }
+            }
+            // The double QR step on rows l..=nu and columns m..=nu.
+            let mut k = m;
+            while k < nu {
+                let mut xk = 0.0;
+                if k != m {
+                    p = h[idx(k, k - 1)];
+                    q = h[idx(k + 1, k - 1)];
+                    r = if k != nu - 1 {
+                        h[idx(k + 2, k - 1)]
+                    } else {
+                        0.0
+                    };
+                    xk = p.abs() + q.abs() + r.abs();
+                    if xk != 0.0 {
+                        p /= xk;
+                        q /= xk;
+                        r /= xk;
+                    }
+                }
+                let s = (p * p + q * q + r * r).sqrt().copysign(p);
+                if s != 0.0 {
+                    if k == m {
+                        if l != m {
+                            h[idx(k, k - 1)] = -h[idx(k, k - 1)];
+                        }
+                    } else {
+                        h[idx(k, k - 1)] = -s * xk;
+                    }
+                    p += s;
+                    let xx = p / s;
+                    let yy = q / s;
+                    let zz = r / s;
+                    q /= p;
+                    r /= p;
+                    // Row modification.
+                    for j in k..=nu {
+                        let mut pp = h[idx(k, j)] + q * h[idx(k + 1, j)];
+                        if k != nu - 1 {
+                            pp += r * h[idx(k + 2, j)];
+                            h[idx(k + 2, j)] -= pp * zz;
+                        }
+                        h[idx(k + 1, j)] -= pp * yy;
+                        h[idx(k, j)] -= pp * xx;
+                    }
+                    // Column modification.
+                    let imax = if nu < k + 3 { nu } else { k + 3 };
+                    for i in l..=imax {
+                        let mut pp = xx * h[idx(i, k)] + yy * h[idx(i, k + 1)];
+                        if k != nu - 1 {
+                            pp += zz * h[idx(i, k + 2)];
+                            h[idx(i, k + 2)] -= pp * r;
+                        }
+                        h[idx(i, k + 1)] -= pp * q;
+                        h[idx(i, k)] -= pp;
+                    }
+                }
+                k += 1;
+            }
+            if (nn as usize) < l + 1 {
+                break;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// All eigenvalues of a row-major `n x n` real matrix (unsorted); the input is consumed.
+pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
+    debug_assert_eq!(a.len(), n * n);
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(BogieError::NonFinite {
+            what: format!("a {n}x{n} matrix passed to the eigenvalue solver"),
+        });
+    }
+    balance(a, n);
+    hessenberg(a, n);
+    let values = hessenberg_eigenvalues(a, n)?;
+    if values
+        .iter()
+        .any(|z| !(z.re.is_finite() && z.im.is_finite()))
+    {
+        return Err(BogieError::NonFinite {
+            what: "the computed eigenvalues".to_string(),
+        });
+    }
+    Ok(values)
+}

@@ -1,0 +1,158 @@
+//! Eigenvalues of real nonsymmetric matrices with a capped iteration count.
+//!
+//! nalgebra's `complex_eigenvalues()` runs the QR iteration without an iteration cap, and
+//! its balancing loops forever on non-finite input. Here the matrix is checked for
+//! non-finite entries, balanced with a capped number of sweeps (exact: powers of two), and
+//! reduced with `Schur::try_new` under an explicit cap; non-convergence is an error.
+
+pub mod critical;
+pub mod hqr;
+pub mod modes;
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OMatrix};
+use num_complex::Complex64;
+
+use crate::error::Result;
+
+pub use hqr::balance;
+
+/// Sorts eigenvalues by real part (descending), then imaginary part (descending).
+///
+/// With this order the eigenvalue that decides stability is first, and a conjugate pair
+/// appears as `(a + ib, a - ib)` with `b > 0` first.
+pub fn sort_eigenvalues(values: &mut [Complex64]) {
+    values.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
+}
+
+/// All eigenvalues of a real square matrix, sorted by [`sort_eigenvalues`].
+///
+/// Errors: [`crate::BogieError::NonFinite`] for a matrix with NaN or infinite entries,
+/// [`crate::BogieError::NoConvergence`] when an eigenvalue needs more than
+/// [`hqr::MAX_ITERATIONS_PER_EIGENVALUE`] QR iterations.
+pub fn eigenvalues<D: Dim>(m: &OMatrix<f64, D, D>) -> Result<Vec<Complex64>>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    let n = m.nrows();
+    // nalgebra is column-major; the routine wants row-major, i.e. the transpose's storage.
+    let mut a: Vec<f64> = m.transpose().iter().copied().collect();
+    let mut values = hqr::eigenvalues_in_place(&mut a, n)?;
+    sort_eigenvalues(&mut values);
+    Ok(values)
+}
+
+/// The largest real part of the eigenvalues of `m` (the stability margin, 1/s).
+pub fn spectral_abscissa<D: Dim>(m: &OMatrix<f64, D, D>) -> Result<f64>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    Ok(eigenvalues(m)?[0].re)
+}
+
+/// Eigenvalues of the 8 x 8 state matrix, sorted, as a fixed-size array.
+pub fn eigenvalues8(m: &crate::model::Mat8) -> Result<[Complex64; 8]> {
+    let mut a = [0.0; 64];
+    for i in 0..8 {
+        for j in 0..8 {
+            a[i * 8 + j] = m[(i, j)];
+        }
+    }
+    let v = hqr::eigenvalues_in_place(&mut a, 8)?;
+    let mut out = [Complex64::new(0.0, 0.0); 8];
+    out.copy_from_slice(&v);
+    sort_eigenvalues(&mut out);
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::BogieError;
+    use nalgebra::{DMatrix, Matrix3};
+
+    #[test]
+    fn companion_matrix_roots() {
+        // x^3 - 6x^2 + 11x - 6 = (x-1)(x-2)(x-3)
+        let m = Matrix3::new(6.0, -11.0, 6.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+        let ev = eigenvalues(&m).unwrap();
+        for (z, want) in ev.iter().zip([3.0, 2.0, 1.0]) {
+            assert!((z.re - want).abs() < 1e-12 && z.im.abs() < 1e-12, "{z}");
+        }
+    }
+
+    #[test]
+    fn rotation_gives_a_conjugate_pair_sorted_positive_first() {
+        let m = nalgebra::Matrix2::new(-0.5, 2.0, -2.0, -0.5);
+        let ev = eigenvalues(&m).unwrap();
+        assert!((ev[0] - Complex64::new(-0.5, 2.0)).norm() < 1e-14);
+        assert!((ev[1] - Complex64::new(-0.5, -2.0)).norm() < 1e-14);
+    }
+
+    #[test]
+    fn non_finite_input_is_an_error_not_a_hang() {
+        let mut m = DMatrix::<f64>::identity(5, 5);
+        m[(2, 3)] = f64::NAN;
+        assert!(matches!(eigenvalues(&m), Err(BogieError::NonFinite { .. })));
+        m[(2, 3)] = f64::INFINITY;
+        assert!(matches!(eigenvalues(&m), Err(BogieError::NonFinite { .. })));
+    }
+
+    #[test]
+    fn cyclic_permutation_converges_where_nalgebra_stalls() {
+        // A cyclic permutation: all eigenvalues on the unit circle, no zero subdiagonal.
+        let n = 8;
+        let mut m = DMatrix::<f64>::zeros(n, n);
+        for i in 0..n {
+            m[((i + 1) % n, i)] = 1.0;
+        }
+        // nalgebra's uncapped Schur never returns on this matrix; its capped form gives up.
+        assert!(nalgebra::Schur::try_new(m.clone(), f64::EPSILON, 10_000).is_none());
+        // Ours converges (exceptional shifts): the eigenvalues are the 8th roots of unity.
+        let ev = eigenvalues(&m).unwrap();
+        for z in ev {
+            assert!((z.norm() - 1.0).abs() < 1e-10, "{z}");
+        }
+    }
+
+    #[test]
+    fn balancing_keeps_eigenvalues_of_badly_scaled_matrices() {
+        let m = nalgebra::Matrix3::new(1.0, 1e8, 0.0, 1e-8, 2.0, 1e6, 0.0, 1e-6, 3.0);
+        let mut b: Vec<f64> = m.transpose().iter().copied().collect();
+        balance(&mut b, 3);
+        let bmax = b.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        assert!(bmax < 1e3, "balanced matrix still badly scaled: {b:?}");
+        let ea = eigenvalues(&m).unwrap();
+        let char_poly = |z: Complex64| {
+            (m.map(Complex64::from) - nalgebra::Matrix3::identity() * z).determinant()
+        };
+        for z in ea {
+            assert!(char_poly(z).norm() < 1e-8, "{z}");
+        }
+    }
+
+    #[test]
+    fn eigenvalues_satisfy_the_characteristic_equation_on_random_matrices() {
+        let mut state = 12345_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let m = crate::model::Mat8::from_fn(|_, _| next());
+            let ev = eigenvalues8(&m).unwrap();
+            let trace: f64 = ev.iter().map(|z| z.re).sum();
+            assert!((trace - m.trace()).abs() < 1e-10);
+            let mc = m.map(Complex64::from);
+            for z in ev {
+                let smin = (mc - nalgebra::SMatrix::<Complex64, 8, 8>::identity() * z)
+                    .svd(false, false)
+                    .singular_values
+                    .min();
+                assert!(smin < 1e-11 * m.norm(), "sigma_min = {smin} for {z}");
+            }
+        }
+    }
+}

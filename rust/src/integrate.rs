@@ -1,0 +1,196 @@
+//! Time responses of the linear model `eta' = A eta` (eq 15).
+//!
+//! Two methods, both on the grid `t_k = k dt`, `k = 0..=n_steps`:
+//! - [`rk4`]: the classical fixed-step fourth-order Runge-Kutta method, the paper's
+//!   integrator (generic over the right-hand side, so that the nonlinear model can use it);
+//! - [`analytic`]: the paper's "analytical solution" `eta(t) = expm(A t) eta(0)`, evaluated
+//!   as `eta_{k+1} = expm(A dt) eta_k` with the exponential computed once (nalgebra's
+//!   scaling-and-squaring Pade). Exact up to rounding, which grows like `k eps`.
+
+use nalgebra::SVector;
+
+use crate::error::{BogieError, Result};
+use crate::model::Mat8;
+
+/// A state vector `[y_f, y_r, psi_f, psi_r, y_f', y_r', psi_f', psi_r']` (m, rad, m/s, rad/s).
+pub type State = SVector<f64, 8>;
+
+/// Largest number of output samples one call may produce (1 GiB of states).
+pub const MAX_SAMPLES: usize = (1 << 30) / (8 * 8);
+
+fn check_grid(dt: f64, n_steps: usize) -> Result<()> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(BogieError::argument("dt", dt, "finite and > 0 (s)"));
+    }
+    if n_steps >= MAX_SAMPLES {
+        return Err(BogieError::argument(
+            "n_steps",
+            n_steps,
+            &format!(
+                "< {MAX_SAMPLES} (the output would need {} bytes)",
+                (n_steps as u128 + 1) * 64
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn allocate(n_steps: usize) -> Result<Vec<State>> {
+    let mut out = Vec::new();
+    out.try_reserve_exact(n_steps + 1).map_err(|_| {
+        BogieError::argument(
+            "n_steps",
+            n_steps,
+            &format!(
+                "small enough for memory ({} bytes requested)",
+                (n_steps as u128 + 1) * 64
+            ),
+        )
+    })?;
+    Ok(out)
+}
+
+fn check_finite(x: &State, k: usize, dt: f64) -> Result<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(BogieError::NonFinite {
+            what: format!(
+                "the state at t = {} s (step {k}): the response blew up",
+                k as f64 * dt
+            ),
+        })
+    }
+}
+
+/// Classical RK4 with fixed step `dt` for `x' = f(t, x)`; returns the `n_steps + 1` states
+/// at `t_k = k dt`. Stops with an error at the first non-finite state.
+pub fn rk4<F>(mut f: F, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>>
+where
+    F: FnMut(f64, &State) -> State,
+{
+    check_grid(dt, n_steps)?;
+    let mut out = allocate(n_steps)?;
+    let mut x = x0;
+    check_finite(&x, 0, dt)?;
+    out.push(x);
+    for k in 0..n_steps {
+        let t = k as f64 * dt;
+        let k1 = f(t, &x);
+        let k2 = f(t + 0.5 * dt, &(x + k1 * (0.5 * dt)));
+        let k3 = f(t + 0.5 * dt, &(x + k2 * (0.5 * dt)));
+        let k4 = f(t + dt, &(x + k3 * dt));
+        x += (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0);
+        check_finite(&x, k + 1, dt)?;
+        out.push(x);
+    }
+    Ok(out)
+}
+
+/// RK4 for the linear system `x' = A x`.
+pub fn rk4_linear(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>> {
+    rk4(|_, x| a * x, x0, dt, n_steps)
+}
+
+/// The exact solution `x(t_k) = expm(A k dt) x0` of `x' = A x`.
+pub fn analytic(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>> {
+    check_grid(dt, n_steps)?;
+    let step = (a * dt).exp();
+    if step.iter().any(|v| !v.is_finite()) {
+        return Err(BogieError::NonFinite {
+            what: format!("expm(A dt) with dt = {dt} s"),
+        });
+    }
+    let mut out = allocate(n_steps)?;
+    let mut x = x0;
+    check_finite(&x, 0, dt)?;
+    out.push(x);
+    for k in 0..n_steps {
+        x = step * x;
+        check_finite(&x, k + 1, dt)?;
+        out.push(x);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::BogieParams;
+
+    fn oscillator() -> Mat8 {
+        // Eight decoupled... a block-diagonal matrix of damped oscillators with a closed form.
+        let mut a = Mat8::zeros();
+        for b in 0..4 {
+            let w = 1.0 + b as f64;
+            let z = 0.1 * b as f64;
+            a[(2 * b, 2 * b + 1)] = 1.0;
+            a[(2 * b + 1, 2 * b)] = -w * w;
+            a[(2 * b + 1, 2 * b + 1)] = -2.0 * z * w;
+        }
+        a
+    }
+
+    fn closed_form(b: usize, t: f64) -> f64 {
+        // x(0) = 1, x'(0) = 0 for x'' + 2 z w x' + w^2 x = 0, z < 1.
+        let w = 1.0 + b as f64;
+        let z = 0.1 * b as f64;
+        let wd = w * (1.0 - z * z).sqrt();
+        (-z * w * t).exp() * ((wd * t).cos() + z * w / wd * (wd * t).sin())
+    }
+
+    #[test]
+    fn analytic_matches_the_closed_form() {
+        let a = oscillator();
+        let mut x0 = State::zeros();
+        for b in 0..4 {
+            x0[2 * b] = 1.0;
+        }
+        let ys = analytic(&a, x0, 0.01, 1000).unwrap();
+        for (k, y) in ys.iter().enumerate().step_by(97) {
+            for b in 0..4 {
+                let want = closed_form(b, k as f64 * 0.01);
+                assert!((y[2 * b] - want).abs() < 1e-12, "block {b}, step {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn rk4_converges_at_fourth_order() {
+        let p = BogieParams::default();
+        let a = simplified_state_matrices(&p).at(55.0);
+        let x0 = State::from_column_slice(&[1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let exact = analytic(&a, x0, 1e-3, 500).unwrap()[500];
+        let e1 = (rk4_linear(&a, x0, 1e-3, 500).unwrap()[500] - exact).norm();
+        let e2 = (rk4_linear(&a, x0, 5e-4, 1000).unwrap()[1000] - exact).norm();
+        let ratio = e1 / e2;
+        assert!(
+            (ratio - 16.0).abs() < 1.5,
+            "error ratio {ratio} (e1 = {e1}, e2 = {e2})"
+        );
+    }
+
+    #[test]
+    fn blow_up_is_an_error() {
+        let a = Mat8::identity() * 1e3;
+        let x0 = State::from_element(1.0);
+        assert!(matches!(
+            rk4_linear(&a, x0, 1.0, 100),
+            Err(BogieError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            analytic(&a, x0, 1.0, 100),
+            Err(BogieError::NonFinite { .. })
+        ));
+    }
+
+    #[test]
+    fn bad_grids_are_refused() {
+        let a = Mat8::identity();
+        let x0 = State::zeros();
+        assert!(rk4_linear(&a, x0, 0.0, 1).is_err());
+        assert!(rk4_linear(&a, x0, f64::NAN, 1).is_err());
+        assert!(analytic(&a, x0, 1e-3, MAX_SAMPLES).is_err());
+    }
+}

@@ -1,0 +1,27 @@
+//! # bogie_rs
+//!
+//! Hunting stability of the two-axle bogie of O.T. Sen, "Assessment of a simplified
+//! wheel/rail contact model and Kalker's linear theory from the perspective of hunting
+//! instability", Railway Engineering 14 (2021), doi:10.47072/demiryolu.860789.
+//!
+//! Four degrees of freedom, `[y_f, y_r, psi_f, psi_r]` (lateral displacement and yaw of the
+//! front and rear wheelsets), linear creep forces, and the speed `V` entering through
+//! `1/V` creep damping. The crate computes the matrices of eqs 7-10 ([`model`]), the
+//! eigenvalues of eq 15 with a capped QR iteration ([`eigen`]), exact Hopf points and the
+//! critical speed ([`eigen::critical`]), and time responses ([`integrate`]).
+//!
+//! The numerics are free of Python; the `python` feature adds the PyO3 bindings.
+
+pub mod eigen;
+pub mod error;
+pub mod integrate;
+pub mod model;
+pub mod params;
+pub mod roots;
+pub mod sweep;
+
+#[cfg(feature = "python")]
+mod py;
+
+pub use error::{BogieError, Result};
+pub use params::BogieParams;

@@ -1,0 +1,266 @@
+//! The linear equations of motion of the two-axle bogie: eqs 7-10 and the state form, eq 15.
+//!
+//! Coordinates `q = [y_f, y_r, psi_f, psi_r]` (m, m, rad, rad); the state is
+//! `eta = [q, q_dot]`. The equations are `M q'' + C(V) q' + K q = 0` with
+//! `C(V) = C0 + C1 / V`: the speed enters only through the creep damping terms.
+//!
+//! The creep coefficients are passed as [`Creep`], so that the same matrices serve the
+//! simplified contact of eq 6 (`f11 = mu_x Q`, `f22 = mu_y Q`, no spin) and Kalker's linear
+//! theory linearised about the centred position (with the spin coefficient `f23`).
+
+use nalgebra::{Matrix4, SMatrix};
+
+use crate::params::BogieParams;
+
+/// 4 x 4 matrix of the second-order equations.
+pub type Mat4 = Matrix4<f64>;
+/// 8 x 8 state matrix of eq 15.
+pub type Mat8 = SMatrix<f64, 8, 8>;
+
+/// Creep coefficients of one wheel, the same on all four wheels in the linear model.
+///
+/// Longitudinal force `U = f11 xi_x`, lateral force `S = f22 xi_y + f23 xi_s` (N, with the
+/// creepages of eq 5; `xi_s` in 1/m, so `f23` is in N m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Creep {
+    /// Longitudinal creep coefficient, N.
+    pub f11: f64,
+    /// Lateral creep coefficient, N.
+    pub f22: f64,
+    /// Lateral/spin creep coefficient, N m.
+    pub f23: f64,
+}
+
+impl Creep {
+    /// The simplified contact of eq 6: `U = mu_x Q xi_x`, `S = mu_y Q xi_y`.
+    pub fn simplified(p: &BogieParams) -> Self {
+        Creep {
+            f11: p.mu_x * p.Q,
+            f22: p.mu_y * p.Q,
+            f23: 0.0,
+        }
+    }
+}
+
+/// The matrices of `M q'' + (C0 + C1 / V) q' + K q = 0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SystemMatrices {
+    /// Mass matrix, diag(m_f, m_r, I_f, I_r).
+    pub m: Mat4,
+    /// Speed-independent damping (suspension), eqs 7-10.
+    pub c0: Mat4,
+    /// Creep damping times V (N s/m * m/s = N), eqs 7-10.
+    pub c1: Mat4,
+    /// Stiffness: suspension plus the creep terms of conicity and yaw, eqs 7-10.
+    pub k: Mat4,
+}
+
+/// M, C0, C1 and K of eqs 7-10 for the given creep coefficients.
+///
+/// Rows are equations 7, 8, 9, 10 (lateral front, lateral rear, yaw front, yaw rear);
+/// columns are `y_f, y_r, psi_f, psi_r`.
+pub fn system_matrices(p: &BogieParams, creep: &Creep) -> SystemMatrices {
+    let (cs, ks, l, s) = (p.c_s, p.k_s, p.l, p.s);
+    let (f11, f22, f23) = (creep.f11, creep.f22, creep.f23);
+    let half_l = 0.5 * l;
+    let quarter_l2 = 0.25 * l * l;
+    let yaw_c = quarter_l2 * cs + 2.0 * p.c_x * p.s_a * p.s_a;
+    let yaw_k = quarter_l2 * ks + 2.0 * p.k_x * p.s_a * p.s_a + p.K_b;
+    // The creep stiffness of the yaw equations (eqs 9-10): -(s/2)(U1 - U4) with
+    // U = f11 xi_x and the conicity terms of xi_x in eq 5.
+    let conicity_y = f11 * s * p.delta0 / p.r0;
+    let conicity_psi = f11 * s * l * p.delta0 / (2.0 * p.r0);
+
+    let m = Mat4::from_diagonal(&nalgebra::Vector4::new(p.m_f, p.m_r, p.I_f, p.I_r));
+
+    #[rustfmt::skip]
+    let c0 = Mat4::new(
+        // eq 7: (2c_y + c_s) y_f' - c_s y_r' - (c_s l/2) psi_f' - (c_s l/2) psi_r'
+        2.0 * p.c_y + cs, -cs,              -cs * half_l, -cs * half_l,
+        // eq 8: -c_s y_f' + (2c_y + c_s) y_r' + (c_s l/2) (psi_f' + psi_r')
+        -cs,              2.0 * p.c_y + cs,  cs * half_l,  cs * half_l,
+        // eq 9: -(c_s l/2)(y_f' - y_r') + (c_s l^2/4 + 2 c_x s_a^2) psi_f' + (c_s l^2/4) psi_r'
+        -cs * half_l,     cs * half_l,       yaw_c,        quarter_l2 * cs,
+        // eq 10: -(c_s l/2)(y_f' - y_r') + (c_s l^2/4) psi_f' + (c_s l^2/4 + 2 c_x s_a^2) psi_r'
+        -cs * half_l,     cs * half_l,       quarter_l2 * cs, yaw_c,
+    );
+
+    // The 1/V terms: lateral creep 2 f22 / V on y', f22 l / V on psi' (eqs 7-8), the spin
+    // term of S_i = ... + f23 psi'/V (zero for the simplified contact), and the longitudinal
+    // creep f11 s^2 / (2V) on psi' (eqs 9-10).
+    #[rustfmt::skip]
+    let c1 = Mat4::new(
+        2.0 * f22, 0.0,       f22 * l + 2.0 * f23,  0.0,
+        0.0,       2.0 * f22, 0.0,                 -f22 * l + 2.0 * f23,
+        0.0,       0.0,       f11 * s * s / 2.0,    0.0,
+        0.0,       0.0,       0.0,                  f11 * s * s / 2.0,
+    );
+
+    #[rustfmt::skip]
+    let k = Mat4::new(
+        // eq 7: (2k_y + k_s) y_f - k_s y_r - (k_s l/2 + 2 f22) psi_f - (k_s l/2) psi_r
+        2.0 * p.k_y + ks,        -ks,                     -(ks * half_l + 2.0 * f22), -ks * half_l,
+        // eq 8: -k_s y_f + (2k_y + k_s) y_r + (k_s l/2) psi_f + (k_s l/2 - 2 f22) psi_r
+        -ks,                     2.0 * p.k_y + ks,        ks * half_l,                ks * half_l - 2.0 * f22,
+        // eq 9: -(k_s l/2 - f11 s delta0/r0) y_f + (k_s l/2) y_r + (... + f11 s l delta0/(2 r0)) psi_f + ...
+        -(ks * half_l - conicity_y), ks * half_l,          yaw_k + conicity_psi,       quarter_l2 * ks - p.K_b,
+        // eq 10: -(k_s l/2) y_f + (k_s l/2 + f11 s delta0/r0) y_r + ... + (... - f11 s l delta0/(2 r0)) psi_r
+        -ks * half_l,            ks * half_l + conicity_y, quarter_l2 * ks - p.K_b,   yaw_k - conicity_psi,
+    );
+
+    SystemMatrices { m, c0, c1, k }
+}
+
+/// The state matrix split by speed: `A(V) = A0 + A1 / V` (eq 15).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateMatrices {
+    /// The speed-independent part `[[0, I], [-M^-1 K, -M^-1 C0]]`.
+    pub a0: Mat8,
+    /// The creep part `[[0, 0], [0, -M^-1 C1]]`, multiplied by 1/V in A(V).
+    pub a1: Mat8,
+}
+
+impl StateMatrices {
+    /// `A(V) = A0 + A1 / V` (eq 15), V in m/s.
+    pub fn at(&self, v: f64) -> Mat8 {
+        self.a0 + self.a1 * (1.0 / v)
+    }
+}
+
+/// Builds the split state matrix of eq 15 from the system matrices.
+pub fn state_matrices(sys: &SystemMatrices) -> StateMatrices {
+    // M is diagonal with positive entries (validated), so M^-1 is exact row scaling.
+    let inv_m = Mat4::from_diagonal(&sys.m.diagonal().map(|d| 1.0 / d));
+    let mut a0 = Mat8::zeros();
+    let mut a1 = Mat8::zeros();
+    a0.fixed_view_mut::<4, 4>(0, 4).copy_from(&Mat4::identity());
+    a0.fixed_view_mut::<4, 4>(4, 0)
+        .copy_from(&(-(inv_m * sys.k)));
+    a0.fixed_view_mut::<4, 4>(4, 4)
+        .copy_from(&(-(inv_m * sys.c0)));
+    a1.fixed_view_mut::<4, 4>(4, 4)
+        .copy_from(&(-(inv_m * sys.c1)));
+    StateMatrices { a0, a1 }
+}
+
+/// The split state matrix of the simplified (eq 6) model.
+pub fn simplified_state_matrices(p: &BogieParams) -> StateMatrices {
+    state_matrices(&system_matrices(p, &Creep::simplified(p)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The left-hand side of eqs 1-4 with the creep forces of eqs 5-6 written out wheel by
+    /// wheel, independently of the matrices above.
+    fn residual(p: &BogieParams, v: f64, q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
+        let [yf, yr, pf, pr] = *q;
+        let [dyf, dyr, dpf, dpr] = *qd;
+        let (s, l, d0, r0) = (p.s, p.l, p.delta0, p.r0);
+        // eq 5a-5d
+        let xi_x = [
+            -s * dpf / (2.0 * v) - d0 * yf / r0 - l * d0 * pf / (2.0 * r0),
+            -s * dpr / (2.0 * v) - d0 * yr / r0 + l * d0 * pr / (2.0 * r0),
+            s * dpr / (2.0 * v) + d0 * yr / r0 - l * d0 * pr / (2.0 * r0),
+            s * dpf / (2.0 * v) + d0 * yf / r0 + l * d0 * pf / (2.0 * r0),
+        ];
+        let xi_y = [
+            dyf / v + l * dpf / (2.0 * v) - pf,
+            dyr / v - l * dpr / (2.0 * v) - pr,
+            dyr / v - l * dpr / (2.0 * v) - pr,
+            dyf / v + l * dpf / (2.0 * v) - pf,
+        ];
+        // eq 6
+        let u: Vec<f64> = xi_x.iter().map(|x| p.mu_x * p.Q * x).collect();
+        let sf: Vec<f64> = xi_y.iter().map(|x| p.mu_y * p.Q * x).collect();
+        let (cs, ks) = (p.c_s, p.k_s);
+        [
+            p.m_f * qdd[0] + (2.0 * p.c_y + cs) * dyf - cs * dyr - cs * l / 2.0 * (dpf + dpr)
+                + (2.0 * p.k_y + ks) * yf
+                - ks * yr
+                - ks * l / 2.0 * (pf + pr)
+                + sf[0]
+                + sf[3],
+            p.m_r * qdd[1] - cs * dyf + (2.0 * p.c_y + cs) * dyr + cs * l / 2.0 * (dpf + dpr)
+                - ks * yf
+                + (2.0 * p.k_y + ks) * yr
+                + ks * l / 2.0 * (pf + pr)
+                + sf[1]
+                + sf[2],
+            p.I_f * qdd[2] - cs * l / 2.0 * (dyf - dyr)
+                + (cs * l * l / 4.0 + 2.0 * p.c_x * p.s_a * p.s_a) * dpf
+                + cs * l * l / 4.0 * dpr
+                - ks * l / 2.0 * (yf - yr)
+                + (ks * l * l / 4.0 + 2.0 * p.k_x * p.s_a * p.s_a + p.K_b) * pf
+                + (ks * l * l / 4.0 - p.K_b) * pr
+                - s / 2.0 * (u[0] - u[3]),
+            p.I_r * qdd[3] - cs * l / 2.0 * (dyf - dyr)
+                + cs * l * l / 4.0 * dpf
+                + (cs * l * l / 4.0 + 2.0 * p.c_x * p.s_a * p.s_a) * dpr
+                - ks * l / 2.0 * (yf - yr)
+                + (ks * l * l / 4.0 - p.K_b) * pf
+                + (ks * l * l / 4.0 + 2.0 * p.k_x * p.s_a * p.s_a + p.K_b) * pr
+                - s / 2.0 * (u[1] - u[2]),
+        ]
+    }
+
+    #[test]
+    fn matrices_equal_the_residual_of_eqs_1_to_6_column_by_column() {
+        // The residual is linear, so its columns are exact unit responses.
+        let p = BogieParams::default();
+        let sys = system_matrices(&p, &Creep::simplified(&p));
+        for &v in &[10.0, 59.0, 250.0] {
+            let c = sys.c0 + sys.c1 / v;
+            for j in 0..4 {
+                let mut e = [0.0; 4];
+                e[j] = 1.0;
+                let z = [0.0; 4];
+                let rk = residual(&p, v, &e, &z, &z);
+                let rc = residual(&p, v, &z, &e, &z);
+                let rm = residual(&p, v, &z, &z, &e);
+                for i in 0..4 {
+                    let tol = 1e-9 * (1.0 + rk[i].abs() + rc[i].abs());
+                    assert!((sys.k[(i, j)] - rk[i]).abs() < tol, "K[{i},{j}]");
+                    assert!((c[(i, j)] - rc[i]).abs() < tol, "C[{i},{j}] at V={v}");
+                    assert!((sys.m[(i, j)] - rm[i]).abs() < tol, "M[{i},{j}]");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn state_matrix_has_the_block_form_of_eq_15() {
+        let p = BogieParams::default();
+        let sys = system_matrices(&p, &Creep::simplified(&p));
+        let a = simplified_state_matrices(&p).at(60.0);
+        let minv = sys.m.try_inverse().unwrap();
+        let lower_left = -(minv * sys.k);
+        let lower_right = -(minv * (sys.c0 + sys.c1 / 60.0));
+        for i in 0..4 {
+            for j in 0..4 {
+                assert_eq!(a[(i, j)], 0.0);
+                assert_eq!(a[(i, j + 4)], if i == j { 1.0 } else { 0.0 });
+                assert!((a[(i + 4, j)] - lower_left[(i, j)]).abs() <= 1e-12 * lower_left.amax());
+                assert!(
+                    (a[(i + 4, j + 4)] - lower_right[(i, j)]).abs() <= 1e-12 * lower_right.amax()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn spin_coefficient_enters_only_the_lateral_rows() {
+        let p = BogieParams::default();
+        let base = Creep::simplified(&p);
+        let spin = Creep { f23: 7.0, ..base };
+        let a = system_matrices(&p, &base);
+        let b = system_matrices(&p, &spin);
+        let d = b.c1 - a.c1;
+        assert_eq!(d[(0, 2)], 14.0);
+        assert_eq!(d[(1, 3)], 14.0);
+        assert_eq!(d.abs().sum(), 28.0);
+        assert_eq!(a.k, b.k);
+        assert_eq!(a.c0, b.c0);
+    }
+}

@@ -1,0 +1,430 @@
+//! The bogie's parameters: the paper's symbols, their units and their allowed ranges.
+//!
+//! [`PARAMS`] is the one table of names, units, meanings and constraints; the Python layer
+//! reads it through the bindings, so the two languages cannot disagree about them.
+//! The default set is the TOML file shipped with the Python package, embedded here at
+//! compile time so that Rust and Python start from the same numbers.
+
+use crate::error::{BogieError, Result};
+
+/// What values a parameter may take (besides being finite).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Constraint {
+    /// Strictly positive: masses, inertias, loads, radii, lengths that divide.
+    Positive,
+    /// Zero or positive: stiffness, damping, adhesion coefficients, conicity.
+    NonNegative,
+    /// In the half-open interval `[lo, hi)`.
+    HalfOpen(f64, f64),
+}
+
+impl Constraint {
+    /// Whether `value` satisfies the constraint (non-finite values never do).
+    pub fn admits(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                Constraint::Positive => value > 0.0,
+                Constraint::NonNegative => value >= 0.0,
+                Constraint::HalfOpen(lo, hi) => value >= lo && value < hi,
+            }
+    }
+
+    /// The constraint in words, for error messages and docs.
+    pub fn describe(self) -> String {
+        match self {
+            Constraint::Positive => "finite and > 0".to_string(),
+            Constraint::NonNegative => "finite and >= 0".to_string(),
+            Constraint::HalfOpen(lo, hi) => format!("finite and in [{lo}, {hi})"),
+        }
+    }
+}
+
+/// One entry of the parameter table.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamSpec {
+    /// The paper's symbol, also the Python attribute name.
+    pub name: &'static str,
+    /// SI unit.
+    pub unit: &'static str,
+    /// What the parameter is.
+    pub description: &'static str,
+    /// Allowed values.
+    pub constraint: Constraint,
+}
+
+const fn spec(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    constraint: Constraint,
+) -> ParamSpec {
+    ParamSpec {
+        name,
+        unit,
+        description,
+        constraint,
+    }
+}
+
+use Constraint::{HalfOpen, NonNegative, Positive};
+
+/// Number of parameters.
+pub const N_PARAMS: usize = 22;
+
+/// The parameter table, in the canonical order used by [`BogieParams::to_array`].
+pub const PARAMS: [ParamSpec; N_PARAMS] = [
+    spec("m_f", "kg", "front wheelset mass", Positive),
+    spec("m_r", "kg", "rear wheelset mass", Positive),
+    spec("I_f", "kg m^2", "front wheelset yaw inertia", Positive),
+    spec("I_r", "kg m^2", "rear wheelset yaw inertia", Positive),
+    spec(
+        "k_x",
+        "N/m",
+        "axlebox longitudinal stiffness (per axlebox)",
+        NonNegative,
+    ),
+    spec(
+        "k_y",
+        "N/m",
+        "axlebox lateral stiffness (per axlebox)",
+        NonNegative,
+    ),
+    spec(
+        "c_x",
+        "N s/m",
+        "axlebox longitudinal damping (per axlebox)",
+        NonNegative,
+    ),
+    spec(
+        "c_y",
+        "N s/m",
+        "axlebox lateral damping (per axlebox)",
+        NonNegative,
+    ),
+    spec(
+        "k_s",
+        "N/m",
+        "shear stiffness between the wheelsets",
+        NonNegative,
+    ),
+    spec(
+        "c_s",
+        "N s/m",
+        "shear damping between the wheelsets",
+        NonNegative,
+    ),
+    spec(
+        "K_b",
+        "N m/rad",
+        "bending stiffness between the wheelsets",
+        NonNegative,
+    ),
+    spec(
+        "s",
+        "m",
+        "track width (distance between the contact points)",
+        Positive,
+    ),
+    spec(
+        "s_a",
+        "m",
+        "half the distance between the axleboxes",
+        NonNegative,
+    ),
+    spec("l", "m", "wheelbase", Positive),
+    spec("r0", "m", "nominal rolling radius", Positive),
+    spec("delta0", "-", "nominal conicity", NonNegative),
+    spec("Q", "N", "normal load per wheel", Positive),
+    spec(
+        "mu_x",
+        "-",
+        "longitudinal adhesion coefficient of the simplified contact (eq 6a)",
+        NonNegative,
+    ),
+    spec(
+        "mu_y",
+        "-",
+        "lateral adhesion coefficient of the simplified contact (eq 6b)",
+        NonNegative,
+    ),
+    spec("E", "Pa", "Young's modulus of wheel and rail", Positive),
+    spec(
+        "nu",
+        "-",
+        "Poisson's ratio of wheel and rail",
+        HalfOpen(0.0, 0.5),
+    ),
+    spec(
+        "rail_head_radius",
+        "m",
+        "transverse radius of the rail head",
+        Positive,
+    ),
+];
+
+/// The default parameter file, shipped with the Python package.
+pub const DEFAULT_TOML: &str = include_str!("../../python/bogie_rs/data/default_bogie.toml");
+
+/// The parameters of the two-axle bogie of the seed paper (figure 1), in SI units.
+///
+/// Field names are the paper's symbols. Build one with [`BogieParams::from_array`] or
+/// [`BogieParams::default`] (the shipped default set) and check it with
+/// [`BogieParams::validate`]; every model function assumes a validated set.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BogieParams {
+    /// Front wheelset mass, kg.
+    pub m_f: f64,
+    /// Rear wheelset mass, kg.
+    pub m_r: f64,
+    /// Front wheelset yaw inertia, kg m^2.
+    pub I_f: f64,
+    /// Rear wheelset yaw inertia, kg m^2.
+    pub I_r: f64,
+    /// Axlebox longitudinal stiffness, N/m.
+    pub k_x: f64,
+    /// Axlebox lateral stiffness, N/m.
+    pub k_y: f64,
+    /// Axlebox longitudinal damping, N s/m.
+    pub c_x: f64,
+    /// Axlebox lateral damping, N s/m.
+    pub c_y: f64,
+    /// Shear stiffness between the wheelsets, N/m.
+    pub k_s: f64,
+    /// Shear damping between the wheelsets, N s/m.
+    pub c_s: f64,
+    /// Bending stiffness between the wheelsets, N m/rad.
+    pub K_b: f64,
+    /// Track width, m (the paper's S in eqs 3-4).
+    pub s: f64,
+    /// Half distance between the axleboxes, m.
+    pub s_a: f64,
+    /// Wheelbase, m.
+    pub l: f64,
+    /// Nominal rolling radius, m.
+    pub r0: f64,
+    /// Nominal conicity, -.
+    pub delta0: f64,
+    /// Normal load per wheel, N.
+    pub Q: f64,
+    /// Longitudinal adhesion coefficient, -.
+    pub mu_x: f64,
+    /// Lateral adhesion coefficient, -.
+    pub mu_y: f64,
+    /// Young's modulus, Pa.
+    pub E: f64,
+    /// Poisson's ratio, -.
+    pub nu: f64,
+    /// Transverse rail head radius, m.
+    pub rail_head_radius: f64,
+}
+
+impl BogieParams {
+    /// The parameters in the order of [`PARAMS`].
+    pub fn to_array(&self) -> [f64; N_PARAMS] {
+        [
+            self.m_f,
+            self.m_r,
+            self.I_f,
+            self.I_r,
+            self.k_x,
+            self.k_y,
+            self.c_x,
+            self.c_y,
+            self.k_s,
+            self.c_s,
+            self.K_b,
+            self.s,
+            self.s_a,
+            self.l,
+            self.r0,
+            self.delta0,
+            self.Q,
+            self.mu_x,
+            self.mu_y,
+            self.E,
+            self.nu,
+            self.rail_head_radius,
+        ]
+    }
+
+    /// Parameters from values in the order of [`PARAMS`] (not validated).
+    pub fn from_array(v: &[f64; N_PARAMS]) -> Self {
+        BogieParams {
+            m_f: v[0],
+            m_r: v[1],
+            I_f: v[2],
+            I_r: v[3],
+            k_x: v[4],
+            k_y: v[5],
+            c_x: v[6],
+            c_y: v[7],
+            k_s: v[8],
+            c_s: v[9],
+            K_b: v[10],
+            s: v[11],
+            s_a: v[12],
+            l: v[13],
+            r0: v[14],
+            delta0: v[15],
+            Q: v[16],
+            mu_x: v[17],
+            mu_y: v[18],
+            E: v[19],
+            nu: v[20],
+            rail_head_radius: v[21],
+        }
+    }
+
+    /// Parameters from a slice in the order of [`PARAMS`], validated.
+    pub fn from_slice(v: &[f64]) -> Result<Self> {
+        let arr: [f64; N_PARAMS] = v.try_into().map_err(|_| {
+            BogieError::argument(
+                "params",
+                format!("an array of {} values", v.len()),
+                &format!("an array of {N_PARAMS} values in the order of PARAM_NAMES"),
+            )
+        })?;
+        let p = Self::from_array(&arr);
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Check every parameter against its constraint; the first failure is returned.
+    pub fn validate(&self) -> Result<()> {
+        for (spec, value) in PARAMS.iter().zip(self.to_array()) {
+            if !spec.constraint.admits(value) {
+                return Err(BogieError::InvalidParameter {
+                    name: spec.name.to_string(),
+                    value,
+                    allowed: format!(
+                        "{} ({}, {})",
+                        spec.constraint.describe(),
+                        spec.unit,
+                        spec.description
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Parse a flat TOML table of `name = number` lines (comments allowed).
+    ///
+    /// Only what the default file needs: one key per line, numeric values, `#` comments.
+    /// Every parameter must be present exactly once. The Python layer has the full TOML
+    /// loader; this one exists so that Rust starts from the same file.
+    pub fn from_flat_toml(text: &str) -> Result<Self> {
+        let mut values = [f64::NAN; N_PARAMS];
+        let mut seen = [false; N_PARAMS];
+        for (lineno, raw) in text.lines().enumerate() {
+            let line = raw.split('#').next().unwrap_or("").trim();
+            if line.is_empty() {
+                continue;
+            }
+            let bad_line = || {
+                BogieError::argument(
+                    "toml",
+                    format!("line {}: {raw:?}", lineno + 1),
+                    "a line `name = number`",
+                )
+            };
+            let (key, value) = line.split_once('=').ok_or_else(bad_line)?;
+            let key = key.trim();
+            let index = PARAMS.iter().position(|s| s.name == key).ok_or_else(|| {
+                BogieError::argument("toml", format!("unknown key {key:?}"), "a parameter name")
+            })?;
+            if seen[index] {
+                return Err(BogieError::argument(
+                    "toml",
+                    format!("duplicate key {key:?}"),
+                    "each key once",
+                ));
+            }
+            values[index] = value
+                .trim()
+                .replace('_', "")
+                .parse::<f64>()
+                .map_err(|_| bad_line())?;
+            seen[index] = true;
+        }
+        if let Some(missing) = seen.iter().position(|s| !s) {
+            return Err(BogieError::argument(
+                "toml",
+                format!("missing key {:?}", PARAMS[missing].name),
+                "every parameter",
+            ));
+        }
+        let p = Self::from_array(&values);
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+impl Default for BogieParams {
+    /// The shipped default set (`python/bogie_rs/data/default_bogie.toml`).
+    fn default() -> Self {
+        Self::from_flat_toml(DEFAULT_TOML).expect("the shipped default parameter file is valid")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_file_parses_to_documented_values() {
+        let p = BogieParams::default();
+        assert_eq!(p.m_f, 1500.0);
+        assert_eq!(p.Q, 60.0e3);
+        assert_eq!(p.mu_x, 168.9);
+        assert_eq!(p.rail_head_radius, 0.30);
+        assert!(p.validate().is_ok());
+    }
+
+    #[test]
+    fn array_round_trip_keeps_table_order() {
+        let p = BogieParams::default();
+        let a = p.to_array();
+        assert_eq!(BogieParams::from_array(&a), p);
+        assert_eq!(PARAMS[16].name, "Q");
+        assert_eq!(a[16], p.Q);
+    }
+
+    #[test]
+    fn validation_names_the_parameter() {
+        let mut p = BogieParams {
+            I_r: -1.0,
+            ..Default::default()
+        };
+        let err = p.validate().unwrap_err().to_string();
+        assert!(
+            err.contains("I_r") && err.contains("-1.0") && err.contains("> 0"),
+            "{err}"
+        );
+        p.I_r = 900.0;
+        p.k_y = f64::NAN;
+        assert!(p.validate().unwrap_err().to_string().contains("k_y"));
+        p.k_y = 0.0; // zero stiffness is computable, so it is accepted
+        assert!(p.validate().is_ok());
+        p.nu = 0.5;
+        assert!(p.validate().unwrap_err().to_string().contains("nu"));
+    }
+
+    #[test]
+    fn flat_toml_rejects_unknown_missing_and_duplicate_keys() {
+        let good = DEFAULT_TOML;
+        assert!(BogieParams::from_flat_toml(&format!("{good}\nfoo = 1")).is_err());
+        assert!(BogieParams::from_flat_toml(&format!("{good}\nm_f = 1")).is_err());
+        let missing: String = good
+            .lines()
+            .filter(|l| !l.starts_with("Q "))
+            .collect::<Vec<_>>()
+            .join("\n");
+        assert!(BogieParams::from_flat_toml(&missing)
+            .unwrap_err()
+            .to_string()
+            .contains("\"Q\""));
+        assert!(BogieParams::from_slice(&[1.0; 3]).is_err());
+    }
+}

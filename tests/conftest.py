@@ -1,0 +1,106 @@
+"""Shared fixtures and helpers for the cross-language tests (Rust core vs NumPy reference).
+
+Random parameter sets are drawn with seeded ``numpy.random.default_rng`` generators, so
+every run sees the same sets. Hypothesis runs the profile named by the environment
+variable ``BOGIE_HYPOTHESIS_PROFILE``: "dev" (few examples, the default) or "ci" (more).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, settings
+
+from bogie_rs import BogieParams
+
+settings.register_profile(
+    "dev",
+    max_examples=10,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.register_profile(
+    "ci",
+    max_examples=200,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get("BOGIE_HYPOTHESIS_PROFILE", "dev"))
+
+#: Parameters that random_params() leaves at their defaults: the contact parameters of the
+#: Kalker/Hertz model do not enter the linear (simplified-contact) model at all.
+FIXED_PARAMETERS: frozenset[str] = frozenset({"E", "nu", "rail_head_radius"})
+
+#: Names random_params() varies, in canonical order.
+VARIED_PARAMETERS: tuple[str, ...] = tuple(
+    n for n in BogieParams.names() if n not in FIXED_PARAMETERS
+)
+
+#: Random sets spread each varied parameter log-uniformly over [default / F, default * F].
+SPREAD_FACTOR = 4.0
+
+
+def random_params(rng: np.random.Generator, factor: float = SPREAD_FACTOR) -> BogieParams:
+    """A random parameter set: every varied parameter of the default set multiplied by an
+    independent log-uniform factor in ``[1/factor, factor]``."""
+    base = BogieParams()
+    log_f = math.log(factor)
+    changes = {
+        name: getattr(base, name) * math.exp(rng.uniform(-log_f, log_f))
+        for name in VARIED_PARAMETERS
+    }
+    return base.replace(**changes)
+
+
+def random_param_sets(seed: int, n: int, factor: float = SPREAD_FACTOR) -> list[BogieParams]:
+    """``n`` random sets from one seeded generator."""
+    rng = np.random.default_rng(seed)
+    return [random_params(rng, factor) for _ in range(n)]
+
+
+def match_eigenvalues(actual: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """``actual`` reordered so that entry i is the one closest to ``expected[i]``
+    (greedy one-to-one matching, closest pairs first)."""
+    actual = np.asarray(actual, dtype=np.complex128)
+    expected = np.asarray(expected, dtype=np.complex128)
+    assert actual.shape == expected.shape, (actual.shape, expected.shape)
+    dist = np.abs(actual[:, None] - expected[None, :])
+    out = np.empty_like(expected)
+    used_a: set[int] = set()
+    used_e: set[int] = set()
+    for flat in np.argsort(dist, axis=None):
+        i, j = np.unravel_index(flat, dist.shape)
+        if i in used_a or j in used_e:
+            continue
+        out[j] = actual[i]
+        used_a.add(int(i))
+        used_e.add(int(j))
+    return out
+
+
+def eigenvalue_disagreement(actual: np.ndarray, expected: np.ndarray) -> float:
+    """Largest distance between matched eigenvalues, relative to the spectral radius."""
+    radius = float(np.abs(expected).max())
+    return float(np.abs(match_eigenvalues(actual, expected) - expected).max()) / radius
+
+
+def sort_key(lam: np.ndarray) -> list[tuple[float, float]]:
+    """The documented eigenvalue order as a list of keys: real part descending, then
+    imaginary part descending."""
+    return [(-float(z.real), -float(z.imag)) for z in lam]
+
+
+@pytest.fixture
+def default_params() -> BogieParams:
+    """The shipped default set."""
+    return BogieParams()
+
+
+@pytest.fixture
+def rng() -> Iterator[np.random.Generator]:
+    """A fixed-seed generator for one test."""
+    yield np.random.default_rng(20210101)

@@ -1,0 +1,400 @@
+"""Tests of the pure-NumPy reference model (bogie_rs.reference) on its own.
+
+These tests check the oracle against the paper itself (eqs 1-6 against eqs 7-10),
+against closed forms (matrix exponential) and against the known properties of the
+default parameter set; they never use the compiled core.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import types
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+from bogie_rs.reference import (
+    creepages,
+    critical_speed,
+    damping_matrices,
+    eigenvalues,
+    expm,
+    mass_matrix,
+    max_real_part,
+    residual,
+    simulate_analytic,
+    simulate_rk4,
+    speed_grid,
+    stability_intervals,
+    state_matrix,
+    stiffness_matrix,
+)
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+SYMBOLS = "m_f m_r I_f I_r k_x k_y c_x c_y k_s c_s K_b s s_a l r0 delta0 Q mu_x mu_y".split()
+_PACKAGE_TOML = Path(__file__).resolve().parents[1] / "python/bogie_rs/data/default_bogie.toml"
+_SHARED_TOML = Path("/work/shared/data/default_bogie.toml")
+
+# A constructed set (3 significant digits) that is unstable in a window, stable
+# again above it and unstable again higher up: about (85.9, 102.9) and (153.2, ...)
+WINDOW_SET = {
+    "m_f": 6240.0,
+    "m_r": 975.0,
+    "I_f": 1460.0,
+    "I_r": 1220.0,
+    "k_x": 142000.0,
+    "k_y": 647000.0,
+    "c_x": 2570.0,
+    "c_y": 9580.0,
+    "k_s": 559000.0,
+    "c_s": 38800.0,
+    "K_b": 192000.0,
+    "s": 0.387,
+    "s_a": 1.46,
+    "l": 1.41,
+    "r0": 0.523,
+    "delta0": 0.072,
+    "Q": 106000.0,
+    "mu_x": 54.9,
+    "mu_y": 158.0,
+}
+
+
+def default_values() -> dict[str, float]:
+    """The paper's symbols from the default TOML file, as floats."""
+    path = _PACKAGE_TOML if _PACKAGE_TOML.exists() else _SHARED_TOML
+    with path.open("rb") as fh:
+        data = tomllib.load(fh)
+    return {name: float(data[name]) for name in SYMBOLS}
+
+
+def make_params(**overrides: float) -> types.SimpleNamespace:
+    """Default parameters with some values replaced."""
+    values = default_values()
+    values.update(overrides)
+    return types.SimpleNamespace(**values)
+
+
+def random_params(rng: np.random.Generator, spread: float = 1.0) -> types.SimpleNamespace:
+    """Default parameters each scaled by an independent factor exp(U(-spread, spread))."""
+    values = {k: v * math.exp(rng.uniform(-spread, spread)) for k, v in default_values().items()}
+    return types.SimpleNamespace(**values)
+
+
+def central_jacobian(f: Callable[[np.ndarray], np.ndarray], x: np.ndarray) -> np.ndarray:
+    """Central-difference Jacobian of f at x (columns = coordinates of x)."""
+    columns = []
+    for j in range(len(x)):
+        h = 1e-3 * (1.0 + abs(x[j]))
+        e = np.zeros_like(x)
+        e[j] = h
+        columns.append((f(x + e) - f(x - e)) / (2.0 * h))
+    return np.column_stack(columns)
+
+
+def assert_matrix_close(actual: np.ndarray, expected: np.ndarray) -> None:
+    """Entry-wise comparison, with an absolute floor of 1e-10 * max |entry|."""
+    scale = max(np.abs(expected).max(), 1.0)
+    np.testing.assert_allclose(actual, expected, rtol=1e-7, atol=1e-10 * scale)
+
+
+# ---------------------------------------------------------------------------
+# Eqs 7-10 against eqs 1-6
+# ---------------------------------------------------------------------------
+
+
+def jacobians(p: types.SimpleNamespace, V: float, rng: np.random.Generator):
+    """Numerical Jacobians of residual() w.r.t. qdd, qd and q at a random point."""
+    q = rng.normal(scale=1e-3, size=4)
+    qd = rng.normal(scale=1e-2, size=4)
+    qdd = rng.normal(scale=1e-1, size=4)
+    J_qdd = central_jacobian(lambda x: residual(p, V, q, qd, x), qdd)
+    J_qd = central_jacobian(lambda x: residual(p, V, q, x, qdd), qd)
+    J_q = central_jacobian(lambda x: residual(p, V, x, qd, qdd), q)
+    return J_qdd, J_qd, J_q
+
+
+PARAMETER_CASES = ["default"] + [f"random-{seed}" for seed in range(6)]
+
+
+def params_for_case(case: str) -> types.SimpleNamespace:
+    if case == "default":
+        return make_params()
+    return random_params(np.random.default_rng(int(case.split("-")[1])), spread=1.2)
+
+
+@pytest.mark.parametrize("case", PARAMETER_CASES)
+@pytest.mark.parametrize("V", [0.3, 7.0, 59.22, 250.0])
+def test_matrices_equal_jacobians_of_residual(case: str, V: float) -> None:
+    p = params_for_case(case)
+    rng = np.random.default_rng(1000 + int(V * 100))
+    J_qdd, J_qd, J_q = jacobians(p, V, rng)
+    C0, C1 = damping_matrices(p)
+    assert_matrix_close(J_qdd, mass_matrix(p))
+    assert_matrix_close(J_qd, C0 + C1 / V)
+    assert_matrix_close(J_q, stiffness_matrix(p))
+
+
+def test_damping_split_from_two_speeds() -> None:
+    """C0 and C1 individually, from the Jacobians at two speeds."""
+    p = random_params(np.random.default_rng(7))
+    v1, v2 = 3.0, 90.0
+    J1 = jacobians(p, v1, np.random.default_rng(1))[1]
+    J2 = jacobians(p, v2, np.random.default_rng(2))[1]
+    C1_est = (J1 - J2) / (1.0 / v1 - 1.0 / v2)
+    C0_est = J1 - C1_est / v1
+    C0, C1 = damping_matrices(p)
+    assert_matrix_close(C1_est, C1)
+    scale = np.abs(C1).max() / v1
+    np.testing.assert_allclose(C0_est, C0, rtol=1e-6, atol=1e-9 * scale)
+
+
+def test_residual_is_linear_and_zero_at_rest() -> None:
+    p = make_params()
+    zero = np.zeros(4)
+    np.testing.assert_array_equal(residual(p, 30.0, zero, zero, zero), np.zeros(4))
+    rng = np.random.default_rng(3)
+    x = [rng.normal(size=4) * 1e-3 for _ in range(3)]
+    y = [rng.normal(size=4) * 1e-3 for _ in range(3)]
+    lhs = residual(p, 30.0, *(2.0 * a - 3.0 * b for a, b in zip(x, y, strict=True)))
+    rhs = 2.0 * residual(p, 30.0, *x) - 3.0 * residual(p, 30.0, *y)
+    np.testing.assert_allclose(lhs, rhs, rtol=1e-10, atol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["K", "C0", "C1"])
+def test_jacobian_comparison_detects_a_single_sign_error(name: str) -> None:
+    """The comparison above can fail: flipping any nonzero entry is caught."""
+    p = random_params(np.random.default_rng(11))
+    V = 40.0
+    _, J_qd, J_q = jacobians(p, V, np.random.default_rng(12))
+    C0, C1 = damping_matrices(p)
+    K = stiffness_matrix(p)
+    matrices = {"K": K, "C0": C0, "C1": C1}
+    assert np.count_nonzero(matrices[name]) > 0
+    for i, j in zip(*np.nonzero(matrices[name]), strict=True):
+        wrong = {k: m.copy() for k, m in matrices.items()}
+        wrong[name][i, j] *= -1.0
+        with pytest.raises(AssertionError):
+            if name == "K":
+                assert_matrix_close(J_q, wrong["K"])
+            else:
+                assert_matrix_close(J_qd, wrong["C0"] + wrong["C1"] / V)
+
+
+def test_creepage_symmetries() -> None:
+    """Eqs 5a-5d: wheels on opposite sides have opposite longitudinal creepage."""
+    p = make_params()
+    rng = np.random.default_rng(5)
+    xi = creepages(p, 42.0, rng.normal(size=4), rng.normal(size=4))
+    assert set(xi) == {"xi_x", "xi_y", "xi_s"}
+    for arr in xi.values():
+        assert arr.shape == (4,)
+    np.testing.assert_allclose(xi["xi_x"][3], -xi["xi_x"][0], rtol=1e-14)
+    np.testing.assert_allclose(xi["xi_x"][2], -xi["xi_x"][1], rtol=1e-14)
+    assert xi["xi_y"][0] == xi["xi_y"][3] and xi["xi_y"][1] == xi["xi_y"][2]
+    assert xi["xi_s"][0] == xi["xi_s"][3] and xi["xi_s"][1] == xi["xi_s"][2]
+
+
+def test_invalid_speed_is_rejected() -> None:
+    p = make_params()
+    zero = np.zeros(4)
+    for V in (0.0, -1.0, math.nan, math.inf):
+        with pytest.raises(ValueError):
+            residual(p, V, zero, zero, zero)
+    with pytest.raises(ValueError):
+        state_matrix(p, 0.0)
+
+
+# ---------------------------------------------------------------------------
+# Eq 15
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("V", [1.0, 59.22, 200.0])
+def test_state_matrix_solves_equations_of_motion(V: float) -> None:
+    p = random_params(np.random.default_rng(21))
+    A = state_matrix(p, V)
+    assert A.shape == (8, 8)
+    eta = np.random.default_rng(22).normal(size=8)
+    eta_dot = A @ eta
+    np.testing.assert_array_equal(eta_dot[:4], eta[4:])
+    r = residual(p, V, eta[:4], eta[4:], eta_dot[4:])
+    forces = np.abs(stiffness_matrix(p) @ eta[:4]).max()
+    np.testing.assert_allclose(r, 0.0, atol=1e-10 * forces)
+
+
+def test_eigenvalues_sorted_and_complete() -> None:
+    p = make_params()
+    lam = eigenvalues(p, 59.22)
+    assert lam.shape == (8,) and np.iscomplexobj(lam)
+    keys = [(-z.real, -z.imag) for z in lam]
+    assert keys == sorted(keys)
+    direct = np.linalg.eigvals(state_matrix(p, 59.22))
+    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(direct), rtol=1e-12)
+    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(lam.conj()), rtol=1e-12)
+    assert max_real_part(p, 59.22) == lam[0].real
+
+
+# ---------------------------------------------------------------------------
+# Matrix exponential and time integration
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("w", [0.0, 1e-3, 1.0, 7.5, 100.0, 1e4])
+def test_expm_rotation_generator(w: float) -> None:
+    G = np.array([[0.0, -w], [w, 0.0]])
+    expected = np.array([[math.cos(w), -math.sin(w)], [math.sin(w), math.cos(w)]])
+    np.testing.assert_allclose(expm(G), expected, atol=1e-13 * max(1.0, w))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_expm_diagonalisable(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    n = 6
+    W = np.eye(n) + 0.3 * rng.normal(size=(n, n))
+    d = rng.uniform(-20.0, 3.0, size=n)
+    A = W @ np.diag(d) @ np.linalg.inv(W)
+    expected = W @ np.diag(np.exp(d)) @ np.linalg.inv(W)
+    np.testing.assert_allclose(expm(A), expected, rtol=1e-11, atol=1e-12 * np.abs(expected).max())
+
+
+def test_expm_nilpotent_scalar_complex_and_inverse() -> None:
+    N = np.triu(np.arange(1.0, 17.0).reshape(4, 4), k=1)
+    series = np.eye(4) + N + N @ N / 2 + N @ N @ N / 6
+    np.testing.assert_allclose(expm(N), series, rtol=1e-14)
+    np.testing.assert_allclose(expm(np.array([[-3.2]])), [[math.exp(-3.2)]], rtol=1e-14)
+    np.testing.assert_allclose(expm(np.array([[2.0j]])), [[np.exp(2.0j)]], rtol=1e-14)
+    np.testing.assert_array_equal(expm(np.zeros((3, 3))), np.eye(3))
+    A = state_matrix(make_params(), 55.0) * 0.01
+    np.testing.assert_allclose(expm(A) @ expm(-A), np.eye(8), atol=1e-12)
+    with pytest.raises(ValueError):
+        expm(np.zeros((2, 3)))
+
+
+def test_expm_of_state_matrix_against_eigendecomposition() -> None:
+    A = state_matrix(make_params(), 65.0)
+    lam, W = np.linalg.eig(A)
+    for t in (0.01, 0.3, 2.0):
+        expected = (W @ np.diag(np.exp(lam * t)) @ np.linalg.inv(W)).real
+        np.testing.assert_allclose(expm(A * t), expected, atol=1e-10 * np.abs(expected).max())
+
+
+X0 = np.array([1e-3, -5e-4, 2e-3, 0.0, 0.0, 0.01, 0.0, -0.02])
+
+
+def test_rk4_time_grid() -> None:
+    p = make_params()
+    assert 0.3 / 0.1 < 3.0  # floating point: N must still be 3, not 2
+    t, y = simulate_rk4(p, 55.0, 0.3, 0.1, X0)
+    np.testing.assert_allclose(t, 0.1 * np.arange(4), rtol=1e-15)
+    assert y.shape == (4, 8)
+    np.testing.assert_array_equal(y[0], X0)
+    t, y = simulate_rk4(p, 55.0, 0.25, 0.1, X0)
+    assert len(t) == 3 and y.shape == (3, 8)
+
+
+def test_analytic_solution_at_zero_and_shape() -> None:
+    p = make_params()
+    y = simulate_analytic(p, 55.0, [0.0, 0.1, 0.2], X0)
+    assert y.shape == (3, 8)
+    np.testing.assert_allclose(y[0], X0, rtol=1e-15)
+    # semigroup property: eta(0.2) = expm(0.1 A) eta(0.1)
+    np.testing.assert_allclose(y[2], expm(0.1 * state_matrix(p, 55.0)) @ y[1], rtol=1e-11)
+
+
+@pytest.mark.parametrize("V", [55.0, 65.0])
+def test_rk4_converges_to_analytic_at_fourth_order(V: float) -> None:
+    p = make_params()
+    errors = []
+    for dt in (2e-3, 1e-3, 5e-4):
+        t, y = simulate_rk4(p, V, 0.4, dt, X0)
+        exact = simulate_analytic(p, V, t[-1:], X0)[0]
+        errors.append(np.abs(y[-1] - exact).max() / np.abs(exact).max())
+    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
+    assert errors[-1] < 1e-6
+    for ratio in ratios:
+        assert 14.0 < ratio < 18.0, (errors, ratios)
+
+
+# ---------------------------------------------------------------------------
+# Critical speed and stability intervals
+# ---------------------------------------------------------------------------
+
+
+def test_default_critical_speed_and_hunting_frequency() -> None:
+    p = make_params()
+    v_cr = critical_speed(p)
+    assert abs(v_cr - 59.22) < 0.05
+    assert max_real_part(p, v_cr * (1 - 1e-10)) < 0.0 < max_real_part(p, v_cr * (1 + 1e-10))
+    assert max_real_part(p, 0.99 * v_cr) < 0.0 < max_real_part(p, 1.01 * v_cr)
+    hunting = eigenvalues(p, v_cr)[0]
+    assert abs(hunting.imag / (2 * math.pi) - 5.84) < 0.05
+    assert stability_intervals(p) == [(v_cr, 300.0)]
+
+
+def test_stable_up_to_v_max_gives_inf() -> None:
+    p = make_params()
+    assert critical_speed(p, v_max=50.0) == math.inf
+    assert stability_intervals(p, v_max=50.0) == []
+
+
+def test_speed_grid() -> None:
+    grid = speed_grid(300.0, 2000)
+    assert grid.shape == (2000,)
+    np.testing.assert_allclose(grid, 300.0 * np.arange(1, 2001) / 2000, rtol=1e-14)
+    assert grid[-1] == 300.0
+    custom = speed_grid(10.0, 5, v_min=2.0)
+    np.testing.assert_allclose(custom, [2.0, 4.0, 6.0, 8.0, 10.0])
+    with pytest.raises(ValueError):
+        speed_grid(10.0, 5, v_min=20.0)
+
+
+def assert_consistent(p: types.SimpleNamespace, intervals, v_max: float, n_grid: int) -> None:
+    """Intervals agree with max_real_part: unstable inside, stable outside."""
+    for (a, b), nxt in zip(intervals, [*intervals[1:], None], strict=True):
+        assert a < b
+        assert max_real_part(p, 0.5 * (a + b)) > 0.0
+        if a > 0.0:
+            assert max_real_part(p, a * (1 - 1e-9)) < 0.0 < max_real_part(p, a * (1 + 1e-9))
+        if b < v_max:
+            assert max_real_part(p, b * (1 - 1e-9)) > 0.0 > max_real_part(p, b * (1 + 1e-9))
+            gap_end = nxt[0] if nxt else v_max
+            assert max_real_part(p, 0.5 * (b + gap_end)) < 0.0
+    for v in speed_grid(v_max, n_grid):
+        inside = any(a < v < b for a, b in intervals) or (intervals and v == intervals[-1][1])
+        assert (max_real_part(p, float(v)) > 0.0) == bool(inside)
+
+
+def test_stability_window_and_restabilisation() -> None:
+    p = types.SimpleNamespace(**WINDOW_SET)
+    intervals = stability_intervals(p, v_max=300.0, n_grid=400)
+    assert len(intervals) == 2
+    (a1, b1), (a2, b2) = intervals
+    assert 80.0 < a1 < 90.0 < 100.0 < b1 < 110.0 < 140.0 < a2 < 170.0
+    assert b2 == 300.0
+    assert_consistent(p, intervals, 300.0, 400)
+    assert critical_speed(p) == pytest.approx(a1, rel=1e-12)
+    # the boundaries do not depend on the grid, only on the bisection
+    fine = stability_intervals(p, v_max=300.0, n_grid=2000)
+    np.testing.assert_allclose(np.array(fine), np.array(intervals), rtol=1e-11)
+    # truncating v_max: window alone, or second interval ending at v_max
+    window = stability_intervals(p, v_max=120.0, n_grid=300)
+    np.testing.assert_allclose(np.array(window), [[a1, b1]], rtol=1e-11)
+    short = stability_intervals(p, v_max=200.0, n_grid=300)
+    assert len(short) == 2 and short[1][1] == 200.0
+
+
+def test_unstable_at_lowest_speed_starts_at_zero() -> None:
+    values = default_values()
+    p = make_params(k_y=100.0 * values["k_y"])  # det K < 0: divergence at every speed
+    assert np.linalg.det(stiffness_matrix(p)) < 0.0
+    intervals = stability_intervals(p, v_max=100.0, n_grid=200)
+    assert intervals == [(0.0, 100.0)]
+    assert critical_speed(p, v_max=100.0, n_grid=200) == 0.0
+    assert max_real_part(p, 100.0 / 200) > 0.0
