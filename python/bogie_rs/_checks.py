@@ -57,7 +57,7 @@ def speed_array(speeds: object, name: str = "V") -> np.ndarray:
     if bad.size:
         i = int(bad[0])
         raise ValueError(
-            f"{name}[{i}] = {arr[i]!r} is invalid: speeds must be finite and > 0 (m/s)"
+            f"{name}[{i}] = {float(arr[i])!r} is invalid: speeds must be finite and > 0 (m/s)"
             + (f" ({bad.size} invalid values)" if bad.size > 1 else "")
         )
     return arr

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -261,6 +262,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
+    except BrokenPipeError:
+        # Output piped into `head` or similar: stop quietly, as Unix tools do.
+        sys.stdout = open(os.devnull, "w")
+        return 0
     except (ValueError, TypeError, OSError) as exc:
         print(f"bogie-rs: error: {exc}", file=sys.stderr)
         return 2
