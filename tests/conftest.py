@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterator
 
 import numpy as np
 import pytest
@@ -94,13 +93,25 @@ def sort_key(lam: np.ndarray) -> list[tuple[float, float]]:
     return [(-float(z.real), -float(z.imag)) for z in lam]
 
 
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--run-slow",
+        action="store_true",
+        default=False,
+        help="also run the tests marked slow (or set BOGIE_RUN_SLOW=1)",
+    )
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if config.getoption("--run-slow") or os.environ.get("BOGIE_RUN_SLOW") == "1":
+        return
+    skip = pytest.mark.skip(reason="slow: run with --run-slow or BOGIE_RUN_SLOW=1")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)
+
+
 @pytest.fixture
 def default_params() -> BogieParams:
     """The shipped default set."""
     return BogieParams()
-
-
-@pytest.fixture
-def rng() -> Iterator[np.random.Generator]:
-    """A fixed-seed generator for one test."""
-    yield np.random.default_rng(20210101)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from bogie_rs.reference import (
     creepages,
     critical_speed,

@@ -18,6 +18,15 @@ Units are SI throughout: m, rad, kg, N, s, and speeds in m/s.
 """
 
 from ._core import __version__
+from .compare import ModelComparison, compare_models
+from .contact import (
+    ContactPatch,
+    contact_patch,
+    hertz_coefficients,
+    kalker_coefficients,
+    linearised_creep,
+    mu_from_contact,
+)
 from .errors import ConvergenceError, InternalError, NonFiniteError, NumericalError
 from .model import (
     STATE_NAMES,
@@ -29,7 +38,7 @@ from .model import (
     system_matrices,
 )
 from .params import PARAMETERS, BogieParams, ParameterInfo
-from .simulate import DEFAULT_X0, Simulation, simulate
+from .simulate import DEFAULT_X0, ContactHistory, Simulation, simulate
 from .stability import (
     CriticalMode,
     HopfPoint,
@@ -45,21 +54,30 @@ __all__ = [
     "STATE_NAMES",
     "STATE_UNITS",
     "BogieParams",
+    "ContactHistory",
+    "ContactPatch",
     "ConvergenceError",
     "CriticalMode",
     "HopfPoint",
     "InternalError",
+    "ModelComparison",
     "NonFiniteError",
     "NumericalError",
     "ParameterInfo",
     "Simulation",
     "SystemMatrices",
     "__version__",
+    "compare_models",
+    "contact_patch",
     "critical_mode",
     "critical_speed",
     "eigenvalues",
+    "hertz_coefficients",
     "hopf_points",
+    "kalker_coefficients",
+    "linearised_creep",
     "modal_properties",
+    "mu_from_contact",
     "simulate",
     "stability_intervals",
     "state_matrix",

@@ -28,7 +28,10 @@ def real(name: str, value: object, unit: str) -> float:
             value = value.item()
         else:
             raise TypeError(f"{name} must be a real number ({unit}), got {value!r}")
-    v = float(value)  # type: ignore[arg-type]
+    try:
+        v = float(value)  # type: ignore[arg-type]
+    except OverflowError:
+        raise ValueError(f"{name} = {value!r} is invalid: it is too large for a float") from None
     if not math.isfinite(v):
         raise ValueError(f"{name} = {v!r} is invalid: it must be finite ({unit})")
     return v
@@ -61,3 +64,22 @@ def speed_array(speeds: object, name: str = "V") -> np.ndarray:
             + (f" ({bad.size} invalid values)" if bad.size > 1 else "")
         )
     return arr
+
+
+CONTACTS = ("simplified", "kalker")
+"""Contact laws: eq 6 ("simplified") or Kalker's linear theory on a Hertz ellipse."""
+HERTZ = ("exact", "shabana")
+"""Hertz coefficient methods: exact elliptic integrals, or the paper's fit (eq 13)."""
+
+
+def choice(name: str, value: object, options: tuple[str, ...]) -> str:
+    """One of a fixed set of names."""
+    if not isinstance(value, str) or value not in options:
+        allowed = ", ".join(repr(o) for o in options)
+        raise ValueError(f"{name} = {value!r} is invalid: it must be one of {allowed}")
+    return value
+
+
+def contact_law(contact: object, hertz: object) -> tuple[str, str]:
+    """Validated ``(contact, hertz)`` names."""
+    return choice("contact", contact, CONTACTS), choice("hertz", hertz, HERTZ)

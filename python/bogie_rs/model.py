@@ -50,13 +50,20 @@ class SystemMatrices(NamedTuple):
         return self.C0 + self.C1 / V
 
 
-def system_matrices(p: BogieParams) -> SystemMatrices:
-    """M, C0, C1 and K of eqs 7-10 for the simplified contact of eq 6.
+def system_matrices(
+    p: BogieParams, *, contact: str = "simplified", hertz: str = "exact"
+) -> SystemMatrices:
+    """M, C0, C1 and K of eqs 7-10.
 
     Parameters
     ----------
     p : BogieParams
         The bogie.
+    contact : {"simplified", "kalker"}
+        Creep law: eq 6 (``mu_x Q``, ``mu_y Q``), or Kalker's linear theory linearised about
+        the centred position (``f11``, ``f22`` and the spin coefficient ``f23`` at r0).
+    hertz : {"exact", "shabana"}
+        Hertz coefficients for ``contact="kalker"``: exact, or the paper's fit (eq 13).
 
     Returns
     -------
@@ -64,10 +71,13 @@ def system_matrices(p: BogieParams) -> SystemMatrices:
         Named tuple ``(M, C0, C1, K)`` of (4, 4) float64 arrays.
     """
     p = _checks.params(p)
-    return SystemMatrices(*_core.system_matrices(p.to_array()))
+    contact, hertz = _checks.contact_law(contact, hertz)
+    return SystemMatrices(*_core.system_matrices(p.to_array(), contact, hertz))
 
 
-def state_matrix(p: BogieParams, V: float) -> np.ndarray:
+def state_matrix(
+    p: BogieParams, V: float, *, contact: str = "simplified", hertz: str = "exact"
+) -> np.ndarray:
     """The state matrix ``A(V) = [[0, I], [-M^-1 K, -M^-1 C(V)]]`` of eq 15.
 
     Parameters
@@ -76,6 +86,8 @@ def state_matrix(p: BogieParams, V: float) -> np.ndarray:
         The bogie.
     V : float
         Speed, m/s (> 0).
+    contact, hertz : str
+        Creep law, as in :func:`system_matrices`.
 
     Returns
     -------
@@ -84,14 +96,25 @@ def state_matrix(p: BogieParams, V: float) -> np.ndarray:
     """
     p = _checks.params(p)
     V = _checks.positive("V", V, "m/s")
-    return _core.state_matrix(p.to_array(), V)
+    contact, hertz = _checks.contact_law(contact, hertz)
+    return _core.state_matrix(p.to_array(), V, contact, hertz)
 
 
 @overload
-def eigenvalues(p: BogieParams, V: float) -> np.ndarray: ...
+def eigenvalues(
+    p: BogieParams, V: float, *, contact: str = ..., hertz: str = ...
+) -> np.ndarray: ...
 @overload
-def eigenvalues(p: BogieParams, V: np.ndarray) -> np.ndarray: ...
-def eigenvalues(p: BogieParams, V: float | np.ndarray) -> np.ndarray:
+def eigenvalues(
+    p: BogieParams, V: np.ndarray, *, contact: str = ..., hertz: str = ...
+) -> np.ndarray: ...
+def eigenvalues(
+    p: BogieParams,
+    V: float | np.ndarray,
+    *,
+    contact: str = "simplified",
+    hertz: str = "exact",
+) -> np.ndarray:
     """The 8 complex eigenvalues of ``A(V)`` (eq 15), 1/s.
 
     Computed in Rust with a balanced, capped Francis QR iteration; a 1-D array of speeds
@@ -103,6 +126,8 @@ def eigenvalues(p: BogieParams, V: float | np.ndarray) -> np.ndarray:
         The bogie.
     V : float or array_like
         Speed in m/s (> 0): a scalar, or a 1-D array of n speeds.
+    contact, hertz : str
+        Creep law, as in :func:`system_matrices`.
 
     Returns
     -------
@@ -119,9 +144,10 @@ def eigenvalues(p: BogieParams, V: float | np.ndarray) -> np.ndarray:
         The QR iteration did not converge (never observed on valid input).
     """
     p = _checks.params(p)
+    contact, hertz = _checks.contact_law(contact, hertz)
     scalar = np.ndim(V) == 0
     speeds = _checks.speed_array(np.atleast_1d(np.asarray(V)) if scalar else V)
-    out = _core.eigenvalues(p.to_array(), speeds)
+    out = _core.eigenvalues(p.to_array(), speeds, contact, hertz)
     return out[0] if scalar else out
 
 

@@ -82,7 +82,13 @@ def _as_float(name: str, value: object) -> float:
             f"parameter {name} must be a real number ({_INFO[name].unit}), "
             f"got {value!r} of type {type(value).__name__}"
         )
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(
+            f"parameter {name} = {value!r} is invalid: it is too large for a float "
+            f"({_INFO[name].unit}, {_INFO[name].allowed})"
+        ) from None
 
 
 @dataclass(frozen=True, slots=True)

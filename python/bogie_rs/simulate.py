@@ -1,10 +1,17 @@
-"""Time responses of the linear model: the paper's RK4 and its analytical solution.
+"""Time responses: the linear model (eq 15) and the nonlinear Kalker model (section 4).
 
-``simulate(p, V, t_end, dt)`` integrates ``d(eta)/dt = A(V) eta`` (eq 15) on the grid
-``t_k = k dt``. ``method="rk4"`` is the classical fixed-step fourth-order Runge-Kutta
-method (the paper's integrator); ``method="analytic"`` is the exact solution
-``eta(t) = expm(A t) eta(0)`` (the paper's "analytical solution", section 3), evaluated
-as repeated multiplication by ``expm(A dt)``.
+``simulate(p, V, t_end, dt)`` integrates the equations of motion on the output grid
+``t_k = k dt``:
+
+- ``contact="simplified"`` (default): the linear model ``d(eta)/dt = A(V) eta`` of eq 15;
+- ``contact="kalker"``: eqs 1-4 with Kalker's creep forces on a Hertz ellipse evaluated
+  per wheel at every right-hand side (rolling radii follow the state).
+
+Methods: ``"rk4"``, the classical fixed-step fourth-order Runge-Kutta method (the paper's
+integrator, step ``dt``); ``"dopri5"`` (alias ``"RK45"``), adaptive Dormand-Prince 5(4)
+with ``rtol``/``atol`` and dense output at the grid points; ``"analytic"`` (linear model
+only), the exact ``eta(t) = expm(A t) eta(0)`` (the paper's "analytical solution",
+section 3), evaluated as repeated multiplication by ``expm(A dt)``.
 """
 
 from __future__ import annotations
@@ -19,10 +26,12 @@ from . import _checks, _core
 from .model import STATE_NAMES, STATE_UNITS
 from .params import BogieParams
 
-__all__ = ["DEFAULT_X0", "METHODS", "Simulation", "simulate"]
+__all__ = ["DEFAULT_X0", "METHODS", "ContactHistory", "Simulation", "simulate"]
 
-METHODS = ("rk4", "analytic")
-"""Integration methods of the linear model."""
+METHODS = ("rk4", "dopri5", "analytic")
+"""Integration methods ("analytic" only for the linear model; "RK45" is accepted for
+"dopri5")."""
+_ALIASES = {"RK45": "dopri5", "rk45": "dopri5"}
 
 DEFAULT_X0: np.ndarray = np.array([1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 """Default initial state: the front wheelset displaced laterally by 1 mm, everything else
@@ -42,6 +51,29 @@ def _memory_limit() -> int:
 
 
 @dataclass(frozen=True)
+class ContactHistory:
+    """Per-wheel contact data along a response, each array of shape (n, 4) for wheels
+    1..4 (1, 4 front; 2, 3 rear; 1, 2 on one side)."""
+
+    radius: np.ndarray
+    """Rolling radius, m."""
+    a: np.ndarray
+    """Contact ellipse semi-axis in the rolling direction, m."""
+    b: np.ndarray
+    """Lateral semi-axis, m."""
+    f11: np.ndarray
+    """Longitudinal creep coefficient, N."""
+    f22: np.ndarray
+    """Lateral creep coefficient, N."""
+    f23: np.ndarray
+    """Lateral/spin creep coefficient, N m."""
+    U: np.ndarray
+    """Longitudinal creep force, N (sign convention of eqs 1-4)."""
+    S: np.ndarray
+    """Lateral creep force, N."""
+
+
+@dataclass(frozen=True)
 class Simulation:
     """A time response: ``y[k]`` is the state at ``t[k]``."""
 
@@ -52,9 +84,15 @@ class Simulation:
     V: float
     """Speed, m/s."""
     method: str
-    """"rk4" or "analytic"."""
+    """"rk4", "dopri5" or "analytic"."""
     params: BogieParams = field(repr=False)
     """The bogie simulated."""
+    contact: str = "simplified"
+    """"simplified" (linear model) or "kalker" (nonlinear model)."""
+    hertz: str = "exact"
+    """Hertz coefficients of the Kalker contact."""
+    stats: dict[str, int] | None = None
+    """For "dopri5": accepted and rejected steps and right-hand-side evaluations."""
 
     state_names: tuple[str, ...] = STATE_NAMES
     state_units: tuple[str, ...] = STATE_UNITS
@@ -69,6 +107,18 @@ class Simulation:
     def __len__(self) -> int:
         return len(self.t)
 
+    def contact_history(self) -> ContactHistory:
+        """Contact ellipses and creep forces of the four wheels at every sample, from
+        Kalker's theory (exact Hertz solution, or the fit if ``hertz="shabana"``).
+
+        For a ``contact="kalker"`` simulation these are the forces that drove it; for a
+        simplified one, the Kalker forces the same motion would meet.
+        """
+        data = _core.contact_history(
+            self.params.to_array(), self.V, np.ascontiguousarray(self.y), self.hertz
+        )
+        return ContactHistory(**data)
+
 
 def simulate(
     p: BogieParams,
@@ -77,8 +127,14 @@ def simulate(
     dt: float,
     x0: np.ndarray | None = None,
     method: str = "rk4",
+    *,
+    contact: str = "simplified",
+    hertz: str = "exact",
+    rtol: float = 1e-8,
+    atol: float = 1e-12,
+    max_steps: int = 10_000_000,
 ) -> Simulation:
-    """Time response of the linear (simplified-contact) model at constant speed.
+    """Time response of the bogie at constant speed.
 
     Parameters
     ----------
@@ -95,8 +151,19 @@ def simulate(
     x0 : array_like of 8 floats, optional
         Initial state ``[y_f, y_r, psi_f, psi_r, y_f', y_r', psi_f', psi_r']``
         (m, rad, m/s, rad/s). Default :data:`DEFAULT_X0` (front wheelset 1 mm aside).
-    method : {"rk4", "analytic"}
-        Fixed-step classical Runge-Kutta, or the exact ``expm(A t) x0``.
+    method : {"rk4", "dopri5", "analytic"}
+        Fixed-step classical Runge-Kutta (step ``dt``); adaptive Dormand-Prince 5(4)
+        (``"RK45"`` is accepted too) reporting at ``t_k``; or the exact ``expm(A t) x0``
+        (linear model only).
+    contact : {"simplified", "kalker"}
+        The linear model of eqs 7-10, or the nonlinear model of section 4 (Kalker's creep
+        forces on a state-dependent Hertz ellipse).
+    hertz : {"exact", "shabana"}
+        Hertz coefficients for ``contact="kalker"``.
+    rtol, atol : float
+        Tolerances of ``"dopri5"`` (relative, and absolute in m, rad, m/s, rad/s).
+    max_steps : int
+        Cap on the steps of ``"dopri5"``.
 
     Returns
     -------
@@ -109,7 +176,10 @@ def simulate(
         Invalid speed, time span, step, initial state or method; or an output that would
         not fit in memory (the message gives the size needed).
     NonFiniteError
-        The response overflowed (an unstable case run for too long).
+        The response blew up: non-finite state, or (Kalker contact) a rolling radius or a
+        yaw angle beyond what the model represents. Never a silent NaN.
+    ConvergenceError
+        ``"dopri5"`` reached ``max_steps``.
     """
     p = _checks.params(p)
     V = _checks.positive("V", V, "m/s")
@@ -117,11 +187,24 @@ def simulate(
     if t_end < 0.0:
         raise ValueError(f"t_end = {t_end!r} is invalid: it must be >= 0 (s)")
     dt = _checks.positive("dt", dt, "s")
-    if not isinstance(method, str) or method not in METHODS:
-        raise ValueError(f"method = {method!r} is invalid: it must be one of {', '.join(METHODS)}")
+    if isinstance(method, str):
+        method = _ALIASES.get(method, method)
+    method = _checks.choice("method", method, METHODS)
+    contact, hertz = _checks.contact_law(contact, hertz)
+    if contact == "kalker" and method == "analytic":
+        raise ValueError(
+            'method = "analytic" is invalid with contact = "kalker": the analytical '
+            'solution exists only for the linear model; use "rk4" or "dopri5"'
+        )
+    rtol = _checks.positive("rtol", rtol, "-")
+    atol = _checks.positive("atol", atol, "state units")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ValueError(f"max_steps = {max_steps!r} is invalid: it must be an integer >= 1")
     if x0 is None:
         state0 = DEFAULT_X0.copy()
     else:
+        if np.iscomplexobj(x0):
+            raise TypeError("x0 must be real (m, rad, m/s, rad/s), got a complex array")
         state0 = np.asarray(x0, dtype=np.float64)
         if state0.shape != (8,):
             raise ValueError(
@@ -130,16 +213,36 @@ def simulate(
             )
         if not np.all(np.isfinite(state0)):
             raise ValueError(f"x0 = {state0.tolist()} is invalid: all entries must be finite")
-    n_steps_f = math.floor(t_end / dt * (1.0 + 1e-9))
-    need = (n_steps_f + 1) * _BYTES_PER_SAMPLE
+    ratio = t_end / dt * (1.0 + 1e-9)
     limit = _memory_limit()
-    if need > limit:
+    if not math.isfinite(ratio) or (ratio + 1.0) * _BYTES_PER_SAMPLE > limit:
+        samples = f"{math.floor(ratio) + 1}" if math.isfinite(ratio) else "more than 1e308"
+        need = (ratio + 1.0) * _BYTES_PER_SAMPLE
         raise ValueError(
-            f"t_end / dt = {t_end!r} / {dt!r} gives {n_steps_f + 1} samples, which would need "
-            f"{need / 2**30:.3g} GiB; the limit is {limit / 2**30:.3g} GiB "
+            f"t_end / dt = {t_end!r} / {dt!r} gives {samples} samples, which would "
+            f"need {need / 2**30:.3g} GiB; the limit is {limit / 2**30:.3g} GiB "
             f"(increase dt or shorten t_end)"
         )
-    n_steps = int(n_steps_f)
-    y = _core.simulate_linear(p.to_array(), V, np.ascontiguousarray(state0), dt, n_steps, method)
+    n_steps = math.floor(ratio)
+    y, (accepted, rejected, evaluations) = _core.simulate(
+        p.to_array(),
+        V,
+        np.ascontiguousarray(state0),
+        dt,
+        n_steps,
+        method,
+        contact,
+        hertz,
+        rtol,
+        atol,
+        max_steps,
+    )
     t = np.arange(n_steps + 1, dtype=np.float64) * dt
-    return Simulation(t=t, y=y, V=V, method=method, params=p)
+    stats = (
+        {"accepted": accepted, "rejected": rejected, "evaluations": evaluations}
+        if method == "dopri5"
+        else None
+    )
+    return Simulation(
+        t=t, y=y, V=V, method=method, params=p, contact=contact, hertz=hertz, stats=stats
+    )

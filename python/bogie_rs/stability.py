@@ -56,14 +56,23 @@ def _check_v_max(v_max: object) -> float:
     return _checks.positive("v_max", v_max, "m/s")
 
 
-def _analysis(p: BogieParams, v_max: float) -> tuple[list[HopfPoint], list[tuple[float, float]]]:
+def _analysis(
+    p: BogieParams, v_max: float, contact: str, hertz: str
+) -> tuple[list[HopfPoint], list[tuple[float, float]]]:
     p = _checks.params(p)
-    hopf, intervals = _core.stability_analysis(p.to_array(), _check_v_max(v_max))
+    contact, hertz = _checks.contact_law(contact, hertz)
+    hopf, intervals = _core.stability_analysis(p.to_array(), _check_v_max(v_max), contact, hertz)
     points = [HopfPoint(v, complex(re, im), bool(d)) for v, re, im, d in hopf]
     return points, [(float(a), float(b)) for a, b in intervals]
 
 
-def hopf_points(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> list[HopfPoint]:
+def hopf_points(
+    p: BogieParams,
+    v_max: float = DEFAULT_V_MAX,
+    *,
+    contact: str = "simplified",
+    hertz: str = "exact",
+) -> list[HopfPoint]:
     """Every Hopf crossing in (0, v_max], by increasing speed.
 
     Includes crossings of a second mode while another is already unstable, and
@@ -75,11 +84,21 @@ def hopf_points(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> list[HopfPoint]
         The bogie.
     v_max : float
         Upper end of the speed range, m/s.
+    contact : {"simplified", "kalker"}
+        Creep law: eq 6, or Kalker's theory linearised about the centred position.
+    hertz : {"exact", "shabana"}
+        Hertz coefficients for ``contact="kalker"``.
     """
-    return _analysis(p, v_max)[0]
+    return _analysis(p, v_max, contact, hertz)[0]
 
 
-def stability_intervals(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> list[tuple[float, float]]:
+def stability_intervals(
+    p: BogieParams,
+    v_max: float = DEFAULT_V_MAX,
+    *,
+    contact: str = "simplified",
+    hertz: str = "exact",
+) -> list[tuple[float, float]]:
     """The speed intervals in (0, v_max] where the bogie is unstable.
 
     Parameters
@@ -88,6 +107,10 @@ def stability_intervals(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> list[tu
         The bogie.
     v_max : float
         Upper end of the speed range, m/s.
+    contact : {"simplified", "kalker"}
+        Creep law: eq 6, or Kalker's theory linearised about the centred position.
+    hertz : {"exact", "shabana"}
+        Hertz coefficients for ``contact="kalker"``.
 
     Returns
     -------
@@ -96,10 +119,16 @@ def stability_intervals(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> list[tu
         eigenvalue has a positive real part; outside, none. ``V_start = 0.0`` if unstable
         at arbitrarily low speed; ``V_end = v_max`` if still unstable at ``v_max``.
     """
-    return _analysis(p, v_max)[1]
+    return _analysis(p, v_max, contact, hertz)[1]
 
 
-def critical_speed(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> float:
+def critical_speed(
+    p: BogieParams,
+    v_max: float = DEFAULT_V_MAX,
+    *,
+    contact: str = "simplified",
+    hertz: str = "exact",
+) -> float:
     """The critical (hunting) speed: the lowest speed at which the bogie becomes unstable.
 
     Definition (MODEL_NOTES): the infimum of the speeds in (0, v_max] at which some
@@ -111,6 +140,10 @@ def critical_speed(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> float:
         The bogie.
     v_max : float
         Upper end of the speed range, m/s.
+    contact : {"simplified", "kalker"}
+        Creep law: eq 6, or Kalker's theory linearised about the centred position.
+    hertz : {"exact", "shabana"}
+        Hertz coefficients for ``contact="kalker"``.
 
     Returns
     -------
@@ -124,7 +157,7 @@ def critical_speed(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> float:
     >>> round(critical_speed(BogieParams()), 2)
     59.22
     """
-    intervals = stability_intervals(p, v_max)
+    intervals = stability_intervals(p, v_max, contact=contact, hertz=hertz)
     return intervals[0][0] if intervals else math.inf
 
 
@@ -172,7 +205,13 @@ class CriticalMode:
         return f"the {self.lead} wheelset leads (front/rear amplitude ratio {ratio:.2f})"
 
 
-def critical_mode(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> CriticalMode | None:
+def critical_mode(
+    p: BogieParams,
+    v_max: float = DEFAULT_V_MAX,
+    *,
+    contact: str = "simplified",
+    hertz: str = "exact",
+) -> CriticalMode | None:
     """The eigenvalue and mode shape that cross into instability at V_cr.
 
     Returns ``None`` when V_cr is not a Hopf point: stable up to ``v_max`` (V_cr = inf)
@@ -184,16 +223,23 @@ def critical_mode(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> CriticalMode 
         The bogie.
     v_max : float
         Upper end of the speed range, m/s.
+    contact : {"simplified", "kalker"}
+        Creep law: eq 6, or Kalker's theory linearised about the centred position.
+    hertz : {"exact", "shabana"}
+        Hertz coefficients for ``contact="kalker"``.
     """
     p = _checks.params(p)
-    points, intervals = _analysis(p, v_max)
+    contact, hertz = _checks.contact_law(contact, hertz)
+    points, intervals = _analysis(p, v_max, contact, hertz)
     if not intervals or intervals[0][0] == 0.0:
         return None
     vcr = intervals[0][0]
     hopf = next((h for h in points if h.speed == vcr), None)
     if hopf is None:  # pragma: no cover - the core reports the boundary as a Hopf point
         return None
-    x = _core.mode_shape(p.to_array(), vcr, hopf.eigenvalue.real, hopf.eigenvalue.imag)
+    x = _core.mode_shape(
+        p.to_array(), vcr, hopf.eigenvalue.real, hopf.eigenvalue.imag, contact, hertz
+    )
     q = np.asarray(x[:4], dtype=np.complex128)
     half_s = 0.5 * p.s
     amp_f = float(np.hypot(abs(q[0]), half_s * abs(q[2])))

@@ -12,10 +12,12 @@
 //!
 //! The numerics are free of Python; the `python` feature adds the PyO3 bindings.
 
+pub mod contact;
 pub mod eigen;
 pub mod error;
 pub mod integrate;
 pub mod model;
+pub mod nonlinear;
 pub mod params;
 pub mod roots;
 pub mod sweep;

@@ -1,8 +1,11 @@
 """Independent pure-NumPy reference implementation ("oracle") of the seed paper's model.
 
-This subpackage re-derives the linear (simplified-contact) two-axle bogie model of
-O.T. Sen (2021), doi:10.47072/demiryolu.860789 -- eqs 1-10 and 15 -- directly from
-the paper and ``MODEL_NOTES.md``, without using any other part of ``bogie_rs``.
+This subpackage re-derives the two-axle bogie model of O.T. Sen (2021),
+doi:10.47072/demiryolu.860789 -- the linear (simplified-contact) model of eqs 1-10 and 15
+(:mod:`~bogie_rs.reference.linear`), the Hertz ellipse and Kalker's coefficients of
+eqs 11-14 (:mod:`~bogie_rs.reference.contact`) and the nonlinear Kalker model of section 4
+(:mod:`~bogie_rs.reference.nonlinear`) -- directly from the paper and ``MODEL_NOTES.md``,
+without using any other part of ``bogie_rs``.
 It is used only as a test oracle for the Rust core: it is written to be read next
 to the paper (equation numbers in comments, units in docstrings), and is slow.
 Do not use it in production code.
@@ -11,6 +14,7 @@ See :mod:`bogie_rs.reference.linear` for conventions (coordinate order, wheel
 numbering, ``C(V) = C0 + C1 / V``).
 """
 
+from bogie_rs.reference import contact, nonlinear
 from bogie_rs.reference.linear import (
     BogieParameters,
     creep_forces,
@@ -33,6 +37,7 @@ from bogie_rs.reference.linear import (
 
 __all__ = [
     "BogieParameters",
+    "contact",
     "creep_forces",
     "creepages",
     "critical_speed",
@@ -42,6 +47,7 @@ __all__ = [
     "expm",
     "mass_matrix",
     "max_real_part",
+    "nonlinear",
     "residual",
     "simulate_analytic",
     "simulate_rk4",

@@ -224,15 +224,24 @@ fn is_unstable(sm: &StateMatrices, v: f64) -> Result<bool> {
     Ok(eigenvalues8(&a)?[0].re > 1e-13 * a.amax())
 }
 
+/// Below this fraction of `v_max` crossings are not resolved: the state matrix grows like
+/// `1/V`, so at `V = 1e-6 v_max` (0.3 mm/s for the default range) its eigenvalues carry
+/// absolute rounding errors of ~1e-9 1/s and lower speeds are numerically meaningless. The
+/// stability found just above the floor stands for all of `(0, floor)`.
+pub const LOW_SPEED_FLOOR: f64 = 1e-6;
+
 /// Hopf points, unstable intervals and thus the critical speed on `(0, v_max]`.
 ///
 /// Exact in the sense that no speed grid is involved: every real root of the bialternate
-/// pencil is examined, and speeds are polished to rounding.
+/// pencil is examined, and speeds are polished to rounding. Crossings below
+/// `LOW_SPEED_FLOOR * v_max` are not resolved (see [`LOW_SPEED_FLOOR`]).
 pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAnalysis> {
     if !(v_max.is_finite() && v_max > 0.0) {
         return Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"));
     }
-    let candidates = hopf_candidates(sm, v_max)?;
+    let floor = LOW_SPEED_FLOOR * v_max;
+    let mut candidates = hopf_candidates(sm, v_max)?;
+    candidates.retain(|&v| v >= floor);
     // Search windows: halfway to the neighbouring candidates.
     let mut hopf_points = Vec::new();
     let mut boundaries = Vec::with_capacity(candidates.len());
@@ -257,7 +266,8 @@ pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAna
             None => boundaries.push(v),
         }
     }
-    boundaries.retain(|&b| b < v_max);
+    boundaries.retain(|&b| b < v_max && b >= floor);
+    hopf_points.retain(|h| h.speed >= floor);
     // Segments (0, b0), (b0, b1), ..., (b_last, v_max]; one sample each.
     let mut edges = Vec::with_capacity(boundaries.len() + 2);
     edges.push(0.0);
@@ -266,7 +276,10 @@ pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAna
     let n_seg = edges.len() - 1;
     let samples: Vec<f64> = (0..n_seg)
         .map(|k| {
-            if k + 1 == n_seg && edges[k] < v_max {
+            if k == 0 {
+                // (0, b0) is judged between the floor and b0 (b0 >= floor).
+                0.5 * (floor + edges[1])
+            } else if k + 1 == n_seg && edges[k] < v_max {
                 0.5 * (edges[k] + v_max)
             } else {
                 0.5 * (edges[k] + edges[k + 1])
@@ -379,7 +392,7 @@ mod tests {
 
     /// Spectral abscissa on a dense grid: every sign change must lie in a reported
     /// interval boundary's neighbourhood, and every interval must be unstable inside.
-    fn check_against_sweep(p: &BogieParams, v_max: f64, n: usize) {
+    pub(super) fn check_against_sweep(p: &BogieParams, v_max: f64, n: usize) {
         let sm = simplified_state_matrices(p);
         let sa = stability_analysis(&sm, v_max).unwrap();
         let unstable_at = |v: f64| sa.intervals.iter().any(|&(a, b)| v > a && v < b);
@@ -402,6 +415,22 @@ mod tests {
                 "V = {v}: g = {g}, intervals {:?}",
                 sa.intervals
             );
+        }
+    }
+
+    #[test]
+    fn divergence_at_every_speed_starts_at_zero() {
+        // k_y x 100 makes det K < 0: a real eigenvalue is positive at every speed.
+        let p = BogieParams {
+            k_y: 5e7,
+            ..BogieParams::default()
+        };
+        let sm = simplified_state_matrices(&p);
+        let sa = stability_analysis(&sm, 300.0).unwrap();
+        assert_eq!(sa.intervals, vec![(0.0, 300.0)]);
+        assert_eq!(sa.critical_speed(), 0.0);
+        for v in [1e-3, 0.1, 10.0, 299.0] {
+            assert!(max_real_part(&sm, v).unwrap() > 0.0);
         }
     }
 
@@ -432,5 +461,47 @@ mod tests {
             let p = BogieParams::from_array(&a);
             check_against_sweep(&p, 300.0, 600);
         }
+    }
+}
+
+#[cfg(test)]
+mod regression {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::BogieParams;
+
+    /// A random set (found by the Python suite) on which the 28 x 28 QR iteration once
+    /// failed to converge within 30 iterations per eigenvalue.
+    #[test]
+    fn qr_on_the_bialternate_matrix_converges_for_a_clustered_set() {
+        let p = BogieParams {
+            m_f: 1796.3588950779715,
+            m_r: 4450.937990215718,
+            I_f: 969.4180920258575,
+            I_r: 1897.8543535545057,
+            k_x: 180538.11304763876,
+            k_y: 1749657.3731893883,
+            c_x: 8000.479362091642,
+            c_y: 3172.6880792833035,
+            k_s: 210304.90133890643,
+            c_s: 31373.401738611927,
+            K_b: 126877.34443998244,
+            s: 5.127276399210613,
+            s_a: 2.179692371923459,
+            l: 1.561646859602364,
+            r0: 1.339714461388067,
+            delta0: 0.04961382159547933,
+            Q: 120571.96803496151,
+            mu_x: 91.5809816553204,
+            mu_y: 292.4179349748432,
+            ..BogieParams::default()
+        };
+        let sm = simplified_state_matrices(&p);
+        let sa = stability_analysis(&sm, 300.0).unwrap();
+        assert_eq!(sa.intervals.len(), 1);
+        let vcr = sa.critical_speed();
+        assert!(max_real_part(&sm, vcr * (1.0 - 1e-9)).unwrap() < 0.0);
+        assert!(max_real_part(&sm, vcr * (1.0 + 1e-9)).unwrap() > 0.0);
+        super::tests::check_against_sweep(&p, 300.0, 3000);
     }
 }

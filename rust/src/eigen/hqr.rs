@@ -3,9 +3,10 @@
 //! Three classical steps (Wilkinson & Reinsch, Handbook for Automatic Computation II):
 //! 1. balancing by powers of two (exact similarity, Parlett-Reinsch);
 //! 2. reduction to upper Hessenberg form by Householder reflections;
-//! 3. the Francis double-shift QR iteration on the Hessenberg matrix, with the classical
-//!    exceptional shifts after 10 and 20 iterations without deflation, and a hard cap of
-//!    [`MAX_ITERATIONS_PER_EIGENVALUE`] iterations per eigenvalue.
+//! 3. the Francis double-shift QR iteration on the Hessenberg matrix, with an exceptional
+//!    shift after every 10 iterations without deflation (alternating between the bottom
+//!    and the top of the active block, as LAPACK's `dlahqr` does), and a hard cap of
+//!    [`max_iterations_per_eigenvalue`] iterations per deflation.
 //!
 //! nalgebra's Schur iteration has no exceptional shifts: it stalls on matrices such as a
 //! cyclic permutation (every eigenvalue on the unit circle) and, without a cap, loops
@@ -17,8 +18,11 @@ use num_complex::Complex64;
 
 use crate::error::{BogieError, Result};
 
-/// Iterations allowed for one eigenvalue (or pair) to deflate, as in EISPACK's `hqr`.
-pub const MAX_ITERATIONS_PER_EIGENVALUE: usize = 30;
+/// Iterations allowed for one eigenvalue (or pair) to deflate in an `n x n` matrix:
+/// `30 max(10, n)`, LAPACK's `dlahqr` budget. Typical use needs 2 to 4.
+pub fn max_iterations_per_eigenvalue(n: usize) -> usize {
+    30 * n.max(10)
+}
 const MAX_BALANCE_SWEEPS: usize = 100;
 
 #[inline]
@@ -125,8 +129,17 @@ pub fn hessenberg(a: &mut [f64], n: usize) {
 }
 
 /// Eigenvalues of an upper Hessenberg matrix (destroyed) by the Francis double-shift QR
-/// iteration. At most [`MAX_ITERATIONS_PER_EIGENVALUE`] iterations per deflation.
+/// iteration. At most [`max_iterations_per_eigenvalue`] iterations per deflation.
 pub fn hessenberg_eigenvalues(h: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
+    hessenberg_eigenvalues_capped(h, n, max_iterations_per_eigenvalue(n))
+}
+
+/// [`hessenberg_eigenvalues`] with an explicit cap on the iterations per deflation.
+pub fn hessenberg_eigenvalues_capped(
+    h: &mut [f64],
+    n: usize,
+    cap: usize,
+) -> Result<Vec<Complex64>> {
     let mut out = Vec::with_capacity(n);
     if n == 0 {
         return Ok(out);
@@ -183,23 +196,29 @@ pub fn hessenberg_eigenvalues(h: &mut [f64], n: usize) -> Result<Vec<Complex64>>
                 nn -= 2;
                 break;
             }
-            if its == MAX_ITERATIONS_PER_EIGENVALUE {
+            if its == cap {
                 return Err(BogieError::NoConvergence {
                     what: format!(
                         "the QR iteration for eigenvalue {} of a {n}x{n} matrix",
                         n - nu
                     ),
-                    max_iterations: MAX_ITERATIONS_PER_EIGENVALUE,
+                    max_iterations: cap,
                 });
             }
             let (mut x, mut y, mut w) = (x, y, w);
-            if its == 10 || its == 20 {
-                // Exceptional shift: breaks the cycles that plain Francis steps can enter.
+            if its > 0 && its % 10 == 0 {
+                // Exceptional shift: breaks the cycles that plain Francis steps can enter
+                // (Wilkinson's ad hoc shift, built from the bottom of the active block, and
+                // every other time from its top, as in LAPACK's dlahqr).
                 shift_total += x;
                 for i in 0..=nu {
                     h[idx(i, i)] -= x;
                 }
-                let s = h[idx(nu, nu - 1)].abs() + h[idx(nu - 1, nu - 2)].abs();
+                let s = if (its / 10) % 2 == 1 {
+                    h[idx(nu, nu - 1)].abs() + h[idx(nu - 1, nu - 2)].abs()
+                } else {
+                    h[idx(l + 1, l)].abs() + h[idx(l + 2, l + 1)].abs()
+                };
                 x = 0.75 * s;
                 y = x;
                 w = -0.4375 * s * s;
@@ -322,4 +341,48 @@ pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
         });
     }
     Ok(values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cyclic(n: usize) -> Vec<f64> {
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            a[((i + 1) % n) * n + i] = 1.0;
+        }
+        a
+    }
+
+    #[test]
+    fn the_cap_is_enforced() {
+        // A cyclic permutation is already Hessenberg and needs exceptional shifts: with a
+        // cap of 5 iterations per deflation the routine must give up, not run on.
+        let mut h = cyclic(8);
+        match hessenberg_eigenvalues_capped(&mut h, 8, 5) {
+            Err(BogieError::NoConvergence { max_iterations, .. }) => assert_eq!(max_iterations, 5),
+            other => panic!("expected NoConvergence, got {other:?}"),
+        }
+        let mut h = cyclic(8);
+        let ev = hessenberg_eigenvalues(&mut h, 8).unwrap();
+        assert_eq!(ev.len(), 8);
+    }
+
+    #[test]
+    fn hessenberg_reduction_is_a_similarity() {
+        let n = 6;
+        let mut a: Vec<f64> = (0..n * n).map(|k| ((k * 37 % 11) as f64) - 5.0).collect();
+        let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
+        let fro: f64 = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+        hessenberg(&mut a, n);
+        for i in 2..n {
+            for j in 0..i - 1 {
+                assert_eq!(a[i * n + j], 0.0);
+            }
+        }
+        let trace_h: f64 = (0..n).map(|i| a[i * n + i]).sum();
+        let fro_h: f64 = a.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((trace - trace_h).abs() < 1e-12 && (fro - fro_h).abs() < 1e-12);
+    }
 }

@@ -29,7 +29,7 @@ pub fn sort_eigenvalues(values: &mut [Complex64]) {
 ///
 /// Errors: [`crate::BogieError::NonFinite`] for a matrix with NaN or infinite entries,
 /// [`crate::BogieError::NoConvergence`] when an eigenvalue needs more than
-/// [`hqr::MAX_ITERATIONS_PER_EIGENVALUE`] QR iterations.
+/// [`hqr::max_iterations_per_eigenvalue`] QR iterations.
 pub fn eigenvalues<D: Dim>(m: &OMatrix<f64, D, D>) -> Result<Vec<Complex64>>
 where
     DefaultAllocator: Allocator<D, D>,

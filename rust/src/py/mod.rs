@@ -10,11 +10,16 @@ use numpy::ndarray::{Array1, Array2};
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use std::collections::HashMap;
+
+use crate::contact::{self, hertz, kalker, HertzMethod};
 use crate::eigen::critical::stability_analysis as analyse;
 use crate::eigen::modes::eigenvector;
 use crate::error::{BogieError, Result};
+use crate::integrate::dopri5::{dopri5, Dopri5Options};
 use crate::integrate::{self, State};
 use crate::model::{self, Mat4, StateMatrices};
+use crate::nonlinear::{self, ContactLaw, KalkerModel};
 use crate::params::{BogieParams, PARAMS};
 use crate::sweep::{check_speed, eigenvalues_over_speed};
 
@@ -29,8 +34,14 @@ fn params_from(array: &PyReadonlyArray1<'_, f64>) -> Result<BogieParams> {
     BogieParams::from_slice(values)
 }
 
-fn simplified(array: &PyReadonlyArray1<'_, f64>) -> Result<StateMatrices> {
-    Ok(model::simplified_state_matrices(&params_from(array)?))
+/// The split state matrix for the parameters and the contact law named from Python.
+fn linear_model(
+    array: &PyReadonlyArray1<'_, f64>,
+    contact: &str,
+    hertz: &str,
+) -> Result<StateMatrices> {
+    let p = params_from(array)?;
+    nonlinear::state_matrices_for(&p, ContactLaw::parse(contact, hertz)?)
 }
 
 fn mat_to_numpy<'py, const R: usize, const C: usize>(
@@ -56,12 +67,15 @@ fn check_params(py: Python<'_>, params: PyReadonlyArray1<'_, f64>) -> PyResult<(
     errors::run(py, move || p.map(|_| ()))
 }
 
-/// (M, C0, C1, K) of eqs 7-10 for the simplified contact, each (4, 4).
+/// (M, C0, C1, K) of eqs 7-10, each (4, 4), for the simplified or the linearised Kalker
+/// contact.
 #[pyfunction]
 #[allow(clippy::type_complexity)]
 fn system_matrices<'py>(
     py: Python<'py>,
     params: PyReadonlyArray1<'py, f64>,
+    contact: &str,
+    hertz: &str,
 ) -> PyResult<(
     Bound<'py, PyArray2<f64>>,
     Bound<'py, PyArray2<f64>>,
@@ -69,8 +83,10 @@ fn system_matrices<'py>(
     Bound<'py, PyArray2<f64>>,
 )> {
     let p = params_from(&params);
+    let law = ContactLaw::parse(contact, hertz);
     let sys = errors::run(py, move || {
-        p.map(|p| model::system_matrices(&p, &model::Creep::simplified(&p)))
+        let p = p?;
+        Ok(model::system_matrices(&p, &nonlinear::creep_for(&p, law?)?))
     })?;
     let conv = |m: &Mat4| mat_to_numpy(py, m);
     Ok((conv(&sys.m), conv(&sys.c0), conv(&sys.c1), conv(&sys.k)))
@@ -82,8 +98,10 @@ fn state_matrix<'py>(
     py: Python<'py>,
     params: PyReadonlyArray1<'py, f64>,
     v: f64,
+    contact: &str,
+    hertz: &str,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let sm = simplified(&params);
+    let sm = linear_model(&params, contact, hertz);
     let a = errors::run(py, move || {
         check_speed("V", v)?;
         Ok(sm?.at(v))
@@ -98,8 +116,10 @@ fn eigenvalues<'py>(
     py: Python<'py>,
     params: PyReadonlyArray1<'py, f64>,
     speeds: PyReadonlyArray1<'py, f64>,
+    contact: &str,
+    hertz: &str,
 ) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
-    let sm = simplified(&params);
+    let sm = linear_model(&params, contact, hertz);
     let speeds: Vec<f64> = speeds.as_array().iter().copied().collect();
     let n = speeds.len();
     let rows = errors::run(py, move || eigenvalues_over_speed(&sm?, &speeds))?;
@@ -118,8 +138,10 @@ fn stability_analysis(
     py: Python<'_>,
     params: PyReadonlyArray1<'_, f64>,
     v_max: f64,
+    contact: &str,
+    hertz: &str,
 ) -> PyResult<AnalysisTuple> {
-    let sm = simplified(&params);
+    let sm = linear_model(&params, contact, hertz);
     let sa = errors::run(py, move || analyse(&sm?, v_max))?;
     let hopf = sa
         .hopf_points
@@ -137,8 +159,10 @@ fn mode_shape<'py>(
     v: f64,
     re: f64,
     im: f64,
+    contact: &str,
+    hertz: &str,
 ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-    let sm = simplified(&params);
+    let sm = linear_model(&params, contact, hertz);
     let x = errors::run(py, move || {
         check_speed("V", v)?;
         eigenvector(&sm?.at(v), Complex64::new(re, im))
@@ -146,10 +170,17 @@ fn mode_shape<'py>(
     Ok(Array1::from_iter(x.iter().copied()).into_pyarray(py))
 }
 
-/// Time response of the linear model on t_k = k dt, k = 0..=n_steps: shape (n_steps+1, 8).
-/// `method` is "rk4" or "analytic".
+/// Counters of an adaptive run: (accepted steps, rejected steps, right-hand sides).
+type StatsTuple = (usize, usize, usize);
+
+/// Time response on t_k = k dt, k = 0..=n_steps: (states (n_steps+1, 8), stats).
+///
+/// `contact`: "simplified" (the linear model) or "kalker" (the nonlinear model of
+/// section 4); `method`: "rk4", "dopri5", or "analytic" (linear model only). `stats` is
+/// (accepted, rejected, evaluations) for dopri5, and zeros otherwise.
 #[pyfunction]
-fn simulate_linear<'py>(
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
     py: Python<'py>,
     params: PyReadonlyArray1<'py, f64>,
     v: f64,
@@ -157,11 +188,17 @@ fn simulate_linear<'py>(
     dt: f64,
     n_steps: usize,
     method: &str,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let sm = simplified(&params);
+    contact: &str,
+    hertz: &str,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, StatsTuple)> {
+    let p = params_from(&params);
     let x0: Vec<f64> = x0.as_array().iter().copied().collect();
-    let method = method.to_string();
-    let states = errors::run(py, move || {
+    let (method, contact, hertz) = (method.to_string(), contact.to_string(), hertz.to_string());
+    let (states, stats) = errors::run(py, move || {
+        let p = p?;
         check_speed("V", v)?;
         if x0.len() != 8 || x0.iter().any(|x| !x.is_finite()) {
             return Err(BogieError::argument(
@@ -170,21 +207,162 @@ fn simulate_linear<'py>(
                 "8 finite numbers",
             ));
         }
-        let a = sm?.at(v);
         let x0 = State::from_column_slice(&x0);
-        match method.as_str() {
-            "rk4" => integrate::rk4_linear(&a, x0, dt, n_steps),
-            "analytic" => integrate::analytic(&a, x0, dt, n_steps),
-            other => Err(BogieError::argument(
+        let law = ContactLaw::parse(&contact, &hertz)?;
+        let opts = Dopri5Options {
+            rtol,
+            atol,
+            max_steps,
+        };
+        let none = (0, 0, 0);
+        match (law, method.as_str()) {
+            (ContactLaw::Simplified, "rk4" | "analytic" | "dopri5") => {
+                let a = model::simplified_state_matrices(&p).at(v);
+                match method.as_str() {
+                    "rk4" => Ok((integrate::rk4_linear(&a, x0, dt, n_steps)?, none)),
+                    "analytic" => Ok((integrate::analytic(&a, x0, dt, n_steps)?, none)),
+                    _ => {
+                        let (ys, st) = dopri5(|_, x| Ok(a * x), x0, dt, n_steps, opts)?;
+                        Ok((ys, (st.accepted, st.rejected, st.evaluations)))
+                    }
+                }
+            }
+            (ContactLaw::Kalker(h), "rk4" | "dopri5") => {
+                let m = KalkerModel::new(&p, v, h)?;
+                if method == "rk4" {
+                    Ok((integrate::rk4(|_, x| m.rhs(x), x0, dt, n_steps)?, none))
+                } else {
+                    let (ys, st) = dopri5(|_, x| m.rhs(x), x0, dt, n_steps, opts)?;
+                    Ok((ys, (st.accepted, st.rejected, st.evaluations)))
+                }
+            }
+            (ContactLaw::Kalker(_), "analytic") => Err(BogieError::argument(
+                "method",
+                "\"analytic\" with contact=\"kalker\"",
+                "\"rk4\" or \"dopri5\" for the nonlinear model (the analytic solution exists only for the linear model)",
+            )),
+            (_, other) => Err(BogieError::argument(
                 "method",
                 format!("{other:?}"),
-                "\"rk4\" or \"analytic\"",
+                "\"rk4\", \"dopri5\" or \"analytic\"",
             )),
         }
     })?;
     let n = states.len();
     let out = Array2::from_shape_fn((n, 8), |(i, j)| states[i][j]);
-    Ok(out.into_pyarray(py))
+    Ok((out.into_pyarray(py), stats))
+}
+
+/// Per-wheel contact data along a nonlinear response: a dict of (n, 4) arrays
+/// `radius, a, b, f11, f22, f23, U, S` (wheels 1..4).
+#[pyfunction]
+fn contact_history<'py>(
+    py: Python<'py>,
+    params: PyReadonlyArray1<'py, f64>,
+    v: f64,
+    states: numpy::PyReadonlyArray2<'py, f64>,
+    hertz: &str,
+) -> PyResult<HashMap<&'static str, Bound<'py, PyArray2<f64>>>> {
+    let p = params_from(&params);
+    let arr = states.as_array();
+    if arr.ncols() != 8 {
+        return Err(errors::to_pyerr(BogieError::argument(
+            "states",
+            format!("an array of shape {:?}", arr.shape()),
+            "shape (n, 8)",
+        )));
+    }
+    let rows: Vec<State> = arr
+        .rows()
+        .into_iter()
+        .map(|r| State::from_iterator(r.iter().copied()))
+        .collect();
+    let hertz = hertz.to_string();
+    let contacts = errors::run(py, move || {
+        let m = KalkerModel::new(&p?, v, HertzMethod::parse(&hertz)?)?;
+        rows.iter()
+            .map(|x| m.contacts(x))
+            .collect::<Result<Vec<_>>>()
+    })?;
+    let n = contacts.len();
+    let field = |f: &dyn Fn(&nonlinear::WheelContacts, usize) -> f64| {
+        Array2::from_shape_fn((n, 4), |(i, w)| f(&contacts[i], w)).into_pyarray(py)
+    };
+    let mut out = HashMap::new();
+    out.insert("radius", field(&|c, w| c.radius[w]));
+    out.insert("a", field(&|c, w| c.patch[w].a));
+    out.insert("b", field(&|c, w| c.patch[w].b));
+    out.insert("f11", field(&|c, w| c.patch[w].f11));
+    out.insert("f22", field(&|c, w| c.patch[w].f22));
+    out.insert("f23", field(&|c, w| c.patch[w].f23));
+    out.insert("U", field(&|c, w| c.u[w]));
+    out.insert("S", field(&|c, w| c.s[w]));
+    Ok(out)
+}
+
+/// The Hertz contact patch of one wheel as a dict (a, b, m, n, theta, C11, C22, C23,
+/// f11, f22, f23).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn contact_patch(
+    py: Python<'_>,
+    q: f64,
+    wheel_radius: f64,
+    rail_head_radius: f64,
+    e: f64,
+    nu: f64,
+    yaw: f64,
+    hertz: &str,
+) -> PyResult<HashMap<&'static str, f64>> {
+    let method = HertzMethod::parse(hertz);
+    let c = errors::run(py, move || {
+        contact::contact_patch(q, wheel_radius, rail_head_radius, e, nu, yaw, method?)
+    })?;
+    Ok(HashMap::from([
+        ("a", c.a),
+        ("b", c.b),
+        ("m", c.m),
+        ("n", c.n),
+        ("theta", c.theta),
+        ("C11", c.c11),
+        ("C22", c.c22),
+        ("C23", c.c23),
+        ("f11", c.f11),
+        ("f22", c.f22),
+        ("f23", c.f23),
+    ]))
+}
+
+/// Hertz's (m, n) for theta = acos((B - A)/(A + B)) in radians.
+#[pyfunction]
+fn hertz_mn(py: Python<'_>, theta: f64, hertz: &str) -> PyResult<(f64, f64)> {
+    let method = HertzMethod::parse(hertz);
+    errors::run(py, move || {
+        if !(theta.is_finite() && theta > 0.0 && theta <= std::f64::consts::FRAC_PI_2) {
+            return Err(BogieError::argument("theta", theta, "in (0, pi/2] rad"));
+        }
+        hertz::mn(method?, hertz::ratio_from_theta(theta))
+    })
+}
+
+/// Kalker's (C11, C22, C23) at a/b and nu.
+#[pyfunction]
+fn kalker_coefficients(py: Python<'_>, a_over_b: f64, nu: f64) -> PyResult<(f64, f64, f64)> {
+    let c = errors::run(py, move || kalker::kalker_coefficients(a_over_b, nu))?;
+    Ok((c[0], c[1], c[2]))
+}
+
+/// (f11, f22, f23) of Kalker's theory at the centred position.
+#[pyfunction]
+fn linearised_creep(
+    py: Python<'_>,
+    params: PyReadonlyArray1<'_, f64>,
+    hertz: &str,
+) -> PyResult<(f64, f64, f64)> {
+    let p = params_from(&params);
+    let method = HertzMethod::parse(hertz);
+    let c = errors::run(py, move || nonlinear::linearised_creep(&p?, method?))?;
+    Ok((c.f11, c.f22, c.f23))
 }
 
 /// Panics inside the Rust core on purpose: tests that a panic arrives as InternalError.
@@ -207,7 +385,12 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(eigenvalues, m)?)?;
     m.add_function(wrap_pyfunction!(stability_analysis, m)?)?;
     m.add_function(wrap_pyfunction!(mode_shape, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_linear, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(contact_history, m)?)?;
+    m.add_function(wrap_pyfunction!(contact_patch, m)?)?;
+    m.add_function(wrap_pyfunction!(hertz_mn, m)?)?;
+    m.add_function(wrap_pyfunction!(kalker_coefficients, m)?)?;
+    m.add_function(wrap_pyfunction!(linearised_creep, m)?)?;
     m.add_function(wrap_pyfunction!(_force_panic, m)?)?;
     Ok(())
 }

@@ -1,11 +1,15 @@
-//! Time responses of the linear model `eta' = A eta` (eq 15).
+//! Time integration on the output grid `t_k = k dt`, `k = 0..=n_steps`.
 //!
-//! Two methods, both on the grid `t_k = k dt`, `k = 0..=n_steps`:
 //! - [`rk4`]: the classical fixed-step fourth-order Runge-Kutta method, the paper's
-//!   integrator (generic over the right-hand side, so that the nonlinear model can use it);
-//! - [`analytic`]: the paper's "analytical solution" `eta(t) = expm(A t) eta(0)`, evaluated
-//!   as `eta_{k+1} = expm(A dt) eta_k` with the exponential computed once (nalgebra's
-//!   scaling-and-squaring Pade). Exact up to rounding, which grows like `k eps`.
+//!   integrator, for any right-hand side (linear model, nonlinear Kalker model);
+//! - [`dopri5::dopri5`]: adaptive Dormand-Prince 5(4) with error control and dense output
+//!   at the grid points;
+//! - [`analytic`]: the paper's "analytical solution" of the linear model,
+//!   `eta(t) = expm(A t) eta(0)`, evaluated as `eta_{k+1} = expm(A dt) eta_k` with the
+//!   exponential computed once (nalgebra's scaling-and-squaring Pade). Exact up to
+//!   rounding, which grows like `k eps`.
+
+pub mod dopri5;
 
 use nalgebra::SVector;
 
@@ -18,7 +22,8 @@ pub type State = SVector<f64, 8>;
 /// Largest number of output samples one call may produce (1 GiB of states).
 pub const MAX_SAMPLES: usize = (1 << 30) / (8 * 8);
 
-fn check_grid(dt: f64, n_steps: usize) -> Result<()> {
+/// Checks the output grid: `dt` finite and > 0, and the sample count within [`MAX_SAMPLES`].
+pub fn check_grid(dt: f64, n_steps: usize) -> Result<()> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(BogieError::argument("dt", dt, "finite and > 0 (s)"));
     }
@@ -35,7 +40,8 @@ fn check_grid(dt: f64, n_steps: usize) -> Result<()> {
     Ok(())
 }
 
-fn allocate(n_steps: usize) -> Result<Vec<State>> {
+/// Output storage for `n_steps + 1` states, refused up front if memory cannot be had.
+pub fn allocate(n_steps: usize) -> Result<Vec<State>> {
     let mut out = Vec::new();
     out.try_reserve_exact(n_steps + 1).map_err(|_| {
         BogieError::argument(
@@ -50,7 +56,8 @@ fn allocate(n_steps: usize) -> Result<Vec<State>> {
     Ok(out)
 }
 
-fn check_finite(x: &State, k: usize, dt: f64) -> Result<()> {
+/// An error if the state at output step `k` has a non-finite entry (a blow-up).
+pub fn check_finite(x: &State, k: usize, dt: f64) -> Result<()> {
     if x.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
@@ -64,10 +71,11 @@ fn check_finite(x: &State, k: usize, dt: f64) -> Result<()> {
 }
 
 /// Classical RK4 with fixed step `dt` for `x' = f(t, x)`; returns the `n_steps + 1` states
-/// at `t_k = k dt`. Stops with an error at the first non-finite state.
+/// at `t_k = k dt`. Stops with an error at the first non-finite state or the first error
+/// of `f` (e.g. a wheel radius that became non-positive).
 pub fn rk4<F>(mut f: F, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>>
 where
-    F: FnMut(f64, &State) -> State,
+    F: FnMut(f64, &State) -> Result<State>,
 {
     check_grid(dt, n_steps)?;
     let mut out = allocate(n_steps)?;
@@ -76,10 +84,10 @@ where
     out.push(x);
     for k in 0..n_steps {
         let t = k as f64 * dt;
-        let k1 = f(t, &x);
-        let k2 = f(t + 0.5 * dt, &(x + k1 * (0.5 * dt)));
-        let k3 = f(t + 0.5 * dt, &(x + k2 * (0.5 * dt)));
-        let k4 = f(t + dt, &(x + k3 * dt));
+        let k1 = f(t, &x)?;
+        let k2 = f(t + 0.5 * dt, &(x + k1 * (0.5 * dt)))?;
+        let k3 = f(t + 0.5 * dt, &(x + k2 * (0.5 * dt)))?;
+        let k4 = f(t + dt, &(x + k3 * dt))?;
         x += (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0);
         check_finite(&x, k + 1, dt)?;
         out.push(x);
@@ -89,7 +97,7 @@ where
 
 /// RK4 for the linear system `x' = A x`.
 pub fn rk4_linear(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>> {
-    rk4(|_, x| a * x, x0, dt, n_steps)
+    rk4(|_, x| Ok(a * x), x0, dt, n_steps)
 }
 
 /// The exact solution `x(t_k) = expm(A k dt) x0` of `x' = A x`.

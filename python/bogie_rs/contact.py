@@ -1,0 +1,168 @@
+"""Wheel/rail contact of the paper's section 4: the Hertz ellipse and Kalker's coefficients.
+
+Geometry (MODEL_NOTES): a pure cone on a straight rail with a transverse head radius; the
+corrected eq 14 (the paper misses a factor 2 inside the root). Creep coefficients
+``f11 = G a b C11``, ``f22 = G a b C22``, ``f23 = G (a b)^(3/2) C23`` (Kalker's form; the
+paper's ``a b G C23`` lacks the ``sqrt(a b)``). Kalker's table is interpolated by a
+natural cubic spline in ``ln(a/b)`` and a quadratic in nu; outside
+``0.1 <= a/b <= 10`` the coefficients are clamped to the table's end values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _checks, _core
+from .params import BogieParams
+
+__all__ = [
+    "ContactPatch",
+    "contact_patch",
+    "hertz_coefficients",
+    "kalker_coefficients",
+    "linearised_creep",
+    "mu_from_contact",
+]
+
+
+@dataclass(frozen=True)
+class ContactPatch:
+    """The Hertz contact ellipse of one wheel and its Kalker creep coefficients."""
+
+    a: float
+    """Semi-axis in the rolling direction, m."""
+    b: float
+    """Lateral semi-axis, m."""
+    m: float
+    """Hertz coefficient of the longer semi-axis, -."""
+    n: float
+    """Hertz coefficient of the shorter semi-axis, -."""
+    theta: float
+    """``acos(K4 / K3)`` of eqs 12-14, rad."""
+    C11: float
+    """Kalker's longitudinal coefficient, -."""
+    C22: float
+    """Kalker's lateral coefficient, -."""
+    C23: float
+    """Kalker's lateral/spin coefficient, -."""
+    f11: float
+    """Longitudinal creep coefficient ``G a b C11``, N."""
+    f22: float
+    """Lateral creep coefficient ``G a b C22``, N."""
+    f23: float
+    """Lateral/spin creep coefficient ``G (a b)^(3/2) C23``, N m."""
+
+    @property
+    def a_over_b(self) -> float:
+        """Semi-axis ratio a/b, -."""
+        return self.a / self.b
+
+
+def contact_patch(
+    Q: float,
+    wheel_radius: float,
+    rail_head_radius: float,
+    E: float = 2.1e11,
+    nu: float = 0.3,
+    hertz: str = "exact",
+    *,
+    yaw: float = 0.0,
+) -> ContactPatch:
+    """Hertz contact ellipse and Kalker creep coefficients of one wheel (eqs 11-14).
+
+    Parameters
+    ----------
+    Q : float
+        Normal load, N (> 0).
+    wheel_radius : float
+        Rolling radius of the (conical) wheel, m (> 0).
+    rail_head_radius : float
+        Transverse radius of the rail head, m (> 0).
+    E : float
+        Young's modulus of wheel and rail, Pa (> 0).
+    nu : float
+        Poisson's ratio, in [0, 0.5).
+    hertz : {"exact", "shabana"}
+        Exact Hertz coefficients (complete elliptic integrals, Carlson's forms, accurate
+        to ~1e-15), or the paper's curve fit (eq 13; up to 7.8 % off).
+    yaw : float
+        Yaw angle of the wheelset (the angle phi of eq 14), rad; |yaw| < pi/4.
+
+    Returns
+    -------
+    ContactPatch
+
+    Examples
+    --------
+    >>> c = contact_patch(60e3, 0.45, 0.30)
+    >>> round(c.f11 / 60e3, 1), round(c.f22 / 60e3, 1)
+    (169.0, 152.1)
+    """
+    Q = _checks.positive("Q", Q, "N")
+    wheel_radius = _checks.positive("wheel_radius", wheel_radius, "m")
+    rail_head_radius = _checks.positive("rail_head_radius", rail_head_radius, "m")
+    E = _checks.positive("E", E, "Pa")
+    nu = _checks.real("nu", nu, "-")
+    if not 0.0 <= nu < 0.5:
+        raise ValueError(f"nu = {nu!r} is invalid: it must be in [0, 0.5)")
+    yaw = _checks.real("yaw", yaw, "rad")
+    hertz = _checks.choice("hertz", hertz, _checks.HERTZ)
+    d = _core.contact_patch(Q, wheel_radius, rail_head_radius, E, nu, yaw, hertz)
+    return ContactPatch(**d)
+
+
+def hertz_coefficients(theta: float, hertz: str = "exact") -> tuple[float, float]:
+    """Hertz's ``(m, n)`` for ``theta = acos((B - A) / (A + B))`` in radians, (0, pi/2]."""
+    theta = _checks.real("theta", theta, "rad")
+    hertz = _checks.choice("hertz", hertz, _checks.HERTZ)
+    return _core.hertz_mn(theta, hertz)
+
+
+def kalker_coefficients(a_over_b: float | np.ndarray, nu: float) -> tuple:
+    """Kalker's ``(C11, C22, C23)`` at the semi-axis ratio a/b (a rolling) and nu.
+
+    Exact at the table's nodes (``data/kalker_coefficients.csv``), a natural cubic spline in
+    ``ln(a/b)`` between them, quadratic in nu; clamped outside ``0.1 <= a/b <= 10``.
+
+    Parameters
+    ----------
+    a_over_b : float or array_like
+        Semi-axis ratio(s), > 0.
+    nu : float
+        Poisson's ratio, in [0, 0.5].
+
+    Returns
+    -------
+    tuple
+        ``(C11, C22, C23)``, floats, or arrays of the shape of ``a_over_b``.
+    """
+    nu = _checks.real("nu", nu, "-")
+    if np.ndim(a_over_b) == 0:
+        g = _checks.positive("a_over_b", a_over_b, "-")
+        return _core.kalker_coefficients(g, nu)
+    g = np.asarray(a_over_b, dtype=np.float64)
+    if not np.all(np.isfinite(g) & (g > 0)):
+        raise ValueError("a_over_b must be finite and > 0 everywhere")
+    out = np.array([_core.kalker_coefficients(float(x), nu) for x in g.ravel()])
+    return tuple(out[:, i].reshape(g.shape) for i in range(3))
+
+
+def linearised_creep(p: BogieParams, hertz: str = "exact") -> tuple[float, float, float]:
+    """Kalker's ``(f11, f22, f23)`` at the centred position (radius r0, no yaw): N, N, N m."""
+    p = _checks.params(p)
+    hertz = _checks.choice("hertz", hertz, _checks.HERTZ)
+    return _core.linearised_creep(p.to_array(), hertz)
+
+
+def mu_from_contact(p: BogieParams, hertz: str = "exact") -> tuple[float, float]:
+    """The adhesion coefficients ``(mu_x, mu_y) = (f11 / Q, f22 / Q)`` that make the
+    simplified model (eq 6) match Kalker's at the centred position.
+
+    The spin term ``f23`` has no counterpart in eq 6; with it set to zero the two linear
+    models are identical (a test checks this).
+    """
+    p = _checks.params(p)
+    f11, f22, _ = linearised_creep(p, hertz)
+    return f11 / p.Q, f22 / p.Q

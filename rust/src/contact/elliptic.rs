@@ -1,0 +1,142 @@
+//! Carlson's symmetric elliptic integrals R_F and R_D, and the complete integrals K, E.
+//!
+//! Duplication algorithm (B.C. Carlson, "Numerical computation of real or complex
+//! elliptic integrals", Numer. Algorithms 10, 1995; DLMF 19.36): each step divides the
+//! spread of the arguments by four; iterate until it is below `1e-3`, then sum the
+//! fifth-order Taylor series, whose truncation error is then below 1e-16 relative.
+
+use crate::error::{BogieError, Result};
+
+const SPREAD_TOL: f64 = 1e-3;
+const MAX_DUPLICATIONS: usize = 60;
+
+fn no_convergence(what: &str) -> BogieError {
+    BogieError::NoConvergence {
+        what: format!("Carlson's duplication for {what}"),
+        max_iterations: MAX_DUPLICATIONS,
+    }
+}
+
+/// `R_F(x, y, z) = 1/2 int_0^inf dt / sqrt((t+x)(t+y)(t+z))`, for `x, y, z >= 0` with at
+/// most one of them zero.
+pub fn carlson_rf(x: f64, y: f64, z: f64) -> Result<f64> {
+    if !(x >= 0.0 && y >= 0.0 && z >= 0.0) || (x + y).min(y + z).min(z + x) <= 0.0 {
+        return Err(BogieError::argument(
+            "R_F arguments",
+            format!("({x}, {y}, {z})"),
+            "non-negative with at most one zero",
+        ));
+    }
+    let (mut x, mut y, mut z) = (x, y, z);
+    for _ in 0..MAX_DUPLICATIONS {
+        let mu = (x + y + z) / 3.0;
+        let dx = 1.0 - x / mu;
+        let dy = 1.0 - y / mu;
+        let dz = 1.0 - z / mu;
+        if dx.abs().max(dy.abs()).max(dz.abs()) < SPREAD_TOL {
+            let e2 = dx * dy - dz * dz;
+            let e3 = dx * dy * dz;
+            // DLMF 19.36.1
+            return Ok(
+                (1.0 - e2 / 10.0 + e3 / 14.0 + e2 * e2 / 24.0 - 3.0 * e2 * e3 / 44.0) / mu.sqrt(),
+            );
+        }
+        let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
+        let lambda = sx * sy + sy * sz + sz * sx;
+        x = 0.25 * (x + lambda);
+        y = 0.25 * (y + lambda);
+        z = 0.25 * (z + lambda);
+    }
+    Err(no_convergence("R_F"))
+}
+
+/// `R_D(x, y, z) = 3/2 int_0^inf dt / sqrt((t+x)(t+y)(t+z)^3)`, for `x, y >= 0` (not both
+/// zero) and `z > 0`.
+pub fn carlson_rd(x: f64, y: f64, z: f64) -> Result<f64> {
+    if !(x >= 0.0 && y >= 0.0 && z > 0.0) || x + y <= 0.0 {
+        return Err(BogieError::argument(
+            "R_D arguments",
+            format!("({x}, {y}, {z})"),
+            "x, y >= 0 not both zero, z > 0",
+        ));
+    }
+    let (mut x, mut y, mut z) = (x, y, z);
+    let mut sum = 0.0;
+    let mut fac = 1.0;
+    for _ in 0..MAX_DUPLICATIONS {
+        let mu = (x + y + 3.0 * z) / 5.0;
+        let dx = 1.0 - x / mu;
+        let dy = 1.0 - y / mu;
+        let dz = 1.0 - z / mu;
+        if dx.abs().max(dy.abs()).max(dz.abs()) < SPREAD_TOL {
+            // DLMF 19.36.2 with X + Y + 3Z = 0.
+            let xy = dx * dy;
+            let z2 = dz * dz;
+            let e2 = xy - 6.0 * z2;
+            let e3 = (3.0 * xy - 8.0 * z2) * dz;
+            let e4 = 3.0 * (xy - z2) * z2;
+            let e5 = xy * z2 * dz;
+            let series = 1.0 - 3.0 * e2 / 14.0 + e3 / 6.0 + 9.0 * e2 * e2 / 88.0
+                - 3.0 * e4 / 22.0
+                - 9.0 * e2 * e3 / 52.0
+                + 3.0 * e5 / 26.0;
+            return Ok(3.0 * sum + fac * series / (mu * mu.sqrt()));
+        }
+        let (sx, sy, sz) = (x.sqrt(), y.sqrt(), z.sqrt());
+        let lambda = sx * sy + sy * sz + sz * sx;
+        // R_D(x,y,z) = R_D(x',y',z')/4 + 3 / (sqrt(z) (z + lambda)) (DLMF 19.26.20, homogeneity)
+        sum += fac / (sz * (z + lambda));
+        fac *= 0.25;
+        x = 0.25 * (x + lambda);
+        y = 0.25 * (y + lambda);
+        z = 0.25 * (z + lambda);
+    }
+    Err(no_convergence("R_D"))
+}
+
+/// Complete elliptic integrals `(K(e), E(e))` of modulus `e`, `0 <= e < 1`
+/// (`K = int_0^{pi/2} dphi / sqrt(1 - e^2 sin^2 phi)`), from the complementary parameter
+/// `w = 1 - e^2` given directly to avoid cancellation: `K = R_F(0, w, 1)`,
+/// `E = (w/3) (R_D(0, w, 1) + R_D(0, 1, w))` (DLMF 19.25.1).
+pub fn complete_ke(w: f64) -> Result<(f64, f64)> {
+    if !(w > 0.0 && w <= 1.0) {
+        return Err(BogieError::argument("w = 1 - e^2", w, "in (0, 1]"));
+    }
+    let k = carlson_rf(0.0, w, 1.0)?;
+    let e = w / 3.0 * (carlson_rd(0.0, w, 1.0)? + carlson_rd(0.0, 1.0, w)?);
+    Ok((k, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn carlson_reference_values() {
+        // Carlson (1995), section 3 test values.
+        assert!((carlson_rf(1.0, 2.0, 0.0).unwrap() - 1.311_028_777_146_1).abs() < 1e-13);
+        assert!((carlson_rf(2.0, 3.0, 4.0).unwrap() - 0.584_082_841_677_15).abs() < 1e-13);
+        assert!((carlson_rd(0.0, 2.0, 1.0).unwrap() - 1.797_210_352_103_4).abs() < 1e-13);
+        assert!((carlson_rd(2.0, 3.0, 4.0).unwrap() - 0.165_105_272_942_61).abs() < 1e-13);
+        assert!(carlson_rf(0.0, 0.0, 1.0).is_err());
+        assert!(carlson_rd(1.0, 1.0, 0.0).is_err());
+    }
+
+    #[test]
+    fn complete_integrals_known_values_and_legendre_relation() {
+        let (k0, e0) = complete_ke(1.0).unwrap();
+        assert!((k0 - PI / 2.0).abs() < 1e-15 && (e0 - PI / 2.0).abs() < 1e-15);
+        // e = 1/sqrt(2): K = 1.8540746773013719, E = 1.3506438810476755
+        let (k, e) = complete_ke(0.5).unwrap();
+        assert!((k - 1.854_074_677_301_371_9).abs() < 1e-14);
+        assert!((e - 1.350_643_881_047_675_5).abs() < 1e-14);
+        // Legendre: E K' + E' K - K K' = pi/2, for complementary moduli.
+        for w in [1e-8, 1e-3, 0.1, 0.37, 0.9] {
+            let (k1, e1) = complete_ke(w).unwrap();
+            let (k2, e2) = complete_ke(1.0 - w).unwrap();
+            let legendre = e1 * k2 + e2 * k1 - k1 * k2;
+            assert!((legendre - PI / 2.0).abs() < 1e-13, "w = {w}: {legendre}");
+        }
+    }
+}

@@ -1,0 +1,362 @@
+//! Hertz's coefficients m and n of the contact ellipse (eqs 11-14, with MODEL_NOTES'
+//! correction of eq 14).
+//!
+//! With `A <= B` the relative curvatures (`A + B = K3` of eq 12, `B - A = K4` of the
+//! corrected eq 14), the semi-axes are `m c` (along the direction of `A`) and `n c`, with
+//! `c = cbrt(3 pi Q (K1 + K2) / (4 (A + B)))` (eq 11). Two ways to get m and n:
+//!
+//! - [`HertzMethod::Exact`]: Hertz's theory. With `w = 1 - e^2` (e the ellipse
+//!   eccentricity, `n/m = sqrt(w)`), the curvature ratio is
+//!   `B/A = R_D(0, 1, w) / R_D(0, w, 1)` — Carlson's form of
+//!   `[E/(1-e^2) - K] / [K - E]`, free of cancellation — which is solved for `w`; then
+//!   `m^3 = 2 E / (pi w)`, `n^3 = 2 E sqrt(w) / pi`. For use inside the equations of
+//!   motion, [`HertzTable`] interpolates the exact solution (cubic Hermite in `ln(B/A)`)
+//!   with an error below 1e-12 (tested).
+//! - [`HertzMethod::Shabana`]: the curve fit of eq 13 (Shabana, Berzeri & Sany 2001) in
+//!   `theta = acos((B - A)/(A + B))`, the paper's choice; it is off the exact values by up
+//!   to 7.8 %.
+
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+use crate::contact::elliptic::{carlson_rd, complete_ke};
+use crate::error::{BogieError, Result};
+use crate::roots::brent;
+
+/// How to obtain Hertz's m and n.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HertzMethod {
+    /// Exact Hertz theory from complete elliptic integrals.
+    Exact,
+    /// The paper's curve fit (eq 13).
+    Shabana,
+}
+
+impl HertzMethod {
+    /// Parses `"exact"` or `"shabana"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "exact" => Ok(HertzMethod::Exact),
+            "shabana" => Ok(HertzMethod::Shabana),
+            other => Err(BogieError::argument(
+                "hertz",
+                format!("{other:?}"),
+                "\"exact\" or \"shabana\"",
+            )),
+        }
+    }
+}
+
+/// The curvature ratio `B/A` for the angle `theta = acos((B-A)/(A+B))` (radians).
+pub fn ratio_from_theta(theta: f64) -> f64 {
+    let c = theta.cos();
+    (1.0 + c) / (1.0 - c)
+}
+
+/// The angle `theta = acos((B-A)/(A+B))` (radians) for the curvature ratio `B/A >= 1`.
+pub fn theta_from_ratio(ratio: f64) -> f64 {
+    ((ratio - 1.0) / (ratio + 1.0)).acos()
+}
+
+fn check_ratio(ratio: f64) -> Result<()> {
+    if ratio.is_finite() && ratio >= 1.0 {
+        Ok(())
+    } else {
+        Err(BogieError::argument(
+            "B/A",
+            ratio,
+            "finite and >= 1 (ratio of the relative curvatures)",
+        ))
+    }
+}
+
+/// Solves `R_D(0, 1, w) / R_D(0, w, 1) = ratio` for `w = 1 - e^2` in `(0, 1]`.
+fn solve_w(ratio: f64) -> Result<f64> {
+    check_ratio(ratio)?;
+    if ratio == 1.0 {
+        return Ok(1.0);
+    }
+    let target = ratio.ln();
+    // In t = ln w the function is smooth and monotone (decreasing ratio with increasing w).
+    let g = |t: f64| -> Result<f64> {
+        let w = t.exp();
+        Ok((carlson_rd(0.0, 1.0, w)? / carlson_rd(0.0, w, 1.0)?).ln() - target)
+    };
+    let hi = 0.0;
+    let g_hi = -target;
+    let mut lo = -2.0 * target - 1.0;
+    let mut g_lo = g(lo)?;
+    let mut expansions = 0;
+    while g_lo <= 0.0 {
+        lo *= 2.0;
+        g_lo = g(lo)?;
+        expansions += 1;
+        if expansions > 12 || lo < -1400.0 {
+            return Err(BogieError::argument(
+                "B/A",
+                ratio,
+                "small enough for a representable contact ellipse",
+            ));
+        }
+    }
+    Ok(brent(g, lo, hi, g_lo, g_hi, 1e-15)?.exp())
+}
+
+/// Exact Hertz coefficients `(m, n)` for the curvature ratio `B/A >= 1`.
+pub fn mn_exact(ratio: f64) -> Result<(f64, f64)> {
+    let w = solve_w(ratio)?;
+    let (_, e) = complete_ke(w)?;
+    let m = (2.0 * e / (PI * w)).cbrt();
+    let n = (2.0 * e * w.sqrt() / PI).cbrt();
+    Ok((m, n))
+}
+
+/// Shabana's fit constants (`../shared/data/shabana_fit_constants.csv`, shipped with the
+/// Python package).
+const SHABANA_CSV: &str = include_str!("../../../python/bogie_rs/data/shabana_fit_constants.csv");
+
+/// The constants `A_m, B_m, C_m, D_m, A_n, B_n, C_n, D_n` of eq 13.
+pub fn shabana_constants() -> &'static [f64; 8] {
+    static CONSTANTS: OnceLock<[f64; 8]> = OnceLock::new();
+    CONSTANTS.get_or_init(|| {
+        let names = ["A_m", "B_m", "C_m", "D_m", "A_n", "B_n", "C_n", "D_n"];
+        let mut out = [f64::NAN; 8];
+        for line in SHABANA_CSV.lines().filter(|l| !l.starts_with('#')) {
+            if let Some((key, value)) = line.split_once(',') {
+                if let Some(i) = names.iter().position(|n| *n == key.trim()) {
+                    out[i] = value
+                        .trim()
+                        .parse()
+                        .expect("numeric constant in the shipped CSV");
+                }
+            }
+        }
+        assert!(
+            out.iter().all(|v| v.is_finite()),
+            "all eight Shabana constants in the shipped CSV"
+        );
+        out
+    })
+}
+
+/// Hertz coefficients `(m, n)` by the curve fit of eq 13, `theta` in radians (0, pi/2].
+pub fn mn_shabana(theta: f64) -> (f64, f64) {
+    let [am, bm, cm, dm, an, bn, cn, dn] = *shabana_constants();
+    let t = (theta - PI / 2.0).tan();
+    let m = am * t + bm / theta.powf(cm) + dm; // eq 13a
+    let n = 1.0 / (an * t + 1.0) + bn * theta.powf(cn) + dn * theta.sin(); // eq 13b
+    (m, n)
+}
+
+/// Hertz coefficients by either method, for the curvature ratio `B/A >= 1`.
+pub fn mn(method: HertzMethod, ratio: f64) -> Result<(f64, f64)> {
+    match method {
+        HertzMethod::Exact => mn_exact(ratio),
+        HertzMethod::Shabana => {
+            check_ratio(ratio)?;
+            Ok(mn_shabana(theta_from_ratio(ratio)))
+        }
+    }
+}
+
+/// Tabulated exact `(m, n)` for fast evaluation inside the equations of motion.
+///
+/// Cubic Hermite interpolation of `ln m` and `ln n` in `s = ln(B/A)` on a uniform grid of
+/// step 1/256 up to `B/A = 1e6`; slopes from a fourth-order central difference of the
+/// exact solution. Beyond the table the exact solution is computed directly.
+pub struct HertzTable {
+    step: f64,
+    values: Vec<[f64; 2]>,
+    slopes: Vec<[f64; 2]>,
+}
+
+const TABLE_STEP: f64 = 1.0 / 256.0;
+const TABLE_S_MAX: f64 = 13.815_510_557_964_274; // ln(1e6)
+
+fn log_mn(s: f64) -> Result<[f64; 2]> {
+    let (m, n) = mn_exact(s.exp())?;
+    Ok([m.ln(), n.ln()])
+}
+
+impl HertzTable {
+    /// The shared table, built on first use (a few tens of milliseconds).
+    pub fn get() -> &'static HertzTable {
+        static TABLE: OnceLock<HertzTable> = OnceLock::new();
+        TABLE.get_or_init(|| HertzTable::build().expect("exact Hertz solution on the table range"))
+    }
+
+    fn build() -> Result<Self> {
+        let n = (TABLE_S_MAX / TABLE_STEP).ceil() as usize + 1;
+        let mut values = Vec::with_capacity(n);
+        let mut slopes = Vec::with_capacity(n);
+        let d = 1e-3;
+        for k in 0..n {
+            let s = k as f64 * TABLE_STEP;
+            values.push(log_mn(s)?);
+            // Fourth-order differences: central, or one-sided next to the circle (s = 0,
+            // where m and n have a kink as functions of s over the whole real line).
+            let mut slope = [0.0; 2];
+            if s >= 2.0 * d {
+                let (p1, m1, p2, m2) = (
+                    log_mn(s + d)?,
+                    log_mn(s - d)?,
+                    log_mn(s + 2.0 * d)?,
+                    log_mn(s - 2.0 * d)?,
+                );
+                for j in 0..2 {
+                    slope[j] = (8.0 * (p1[j] - m1[j]) - (p2[j] - m2[j])) / (12.0 * d);
+                }
+            } else {
+                let f: Vec<[f64; 2]> = (0..5)
+                    .map(|i| log_mn(s + i as f64 * d))
+                    .collect::<Result<_>>()?;
+                for j in 0..2 {
+                    slope[j] = (-25.0 * f[0][j] + 48.0 * f[1][j] - 36.0 * f[2][j] + 16.0 * f[3][j]
+                        - 3.0 * f[4][j])
+                        / (12.0 * d);
+                }
+            }
+            slopes.push(slope);
+        }
+        Ok(HertzTable {
+            step: TABLE_STEP,
+            values,
+            slopes,
+        })
+    }
+
+    /// `(m, n)` for the curvature ratio `B/A >= 1`.
+    pub fn mn(&self, ratio: f64) -> Result<(f64, f64)> {
+        check_ratio(ratio)?;
+        let s = ratio.ln();
+        let pos = s / self.step;
+        let k = pos.floor() as usize;
+        if k + 1 >= self.values.len() {
+            return mn_exact(ratio);
+        }
+        let t = pos - k as f64;
+        let h = self.step;
+        // Cubic Hermite basis on [s_k, s_k+1].
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + t;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        let (v0, v1, d0, d1) = (
+            self.values[k],
+            self.values[k + 1],
+            self.slopes[k],
+            self.slopes[k + 1],
+        );
+        let lm = h00 * v0[0] + h10 * h * d0[0] + h01 * v1[0] + h11 * h * d1[0];
+        let ln_ = h00 * v0[1] + h10 * h * d0[1] + h01 * v1[1] + h11 * h * d1[1];
+        Ok((lm.exp(), ln_.exp()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TABLE_CSV: &str = include_str!("../../../python/bogie_rs/data/hertz_mn_table.csv");
+
+    fn table_rows() -> Vec<[f64; 7]> {
+        TABLE_CSV
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.starts_with("theta"))
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+                [v[0], v[1], v[2], v[3], v[4], v[5], v[6]]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn exact_coefficients_match_the_shared_table() {
+        for row in table_rows() {
+            let theta = row[0].to_radians();
+            let (m, n) = mn_exact(ratio_from_theta(theta)).unwrap();
+            // The table prints 6 significant digits.
+            assert!(
+                (m / row[1] - 1.0).abs() < 2e-5,
+                "theta {}: m {m} vs {}",
+                row[0],
+                row[1]
+            );
+            assert!(
+                (n / row[2] - 1.0).abs() < 2e-5,
+                "theta {}: n {n} vs {}",
+                row[0],
+                row[2]
+            );
+        }
+    }
+
+    #[test]
+    fn shabana_fit_matches_the_shared_table() {
+        for row in table_rows() {
+            let (m, n) = mn_shabana(row[0].to_radians());
+            assert!(
+                (m / row[5] - 1.0).abs() < 2e-5,
+                "theta {}: m {m} vs {}",
+                row[0],
+                row[5]
+            );
+            assert!(
+                (n / row[6] - 1.0).abs() < 2e-5,
+                "theta {}: n {n} vs {}",
+                row[0],
+                row[6]
+            );
+        }
+    }
+
+    #[test]
+    fn exact_solution_satisfies_hertz_relations() {
+        for ratio in [1.0, 1.0 + 1e-9, 1.5, 3.0, 47.0, 1e4, 1e7] {
+            let w = solve_w(ratio).unwrap();
+            let (k, e) = complete_ke(w).unwrap();
+            if ratio > 1.0 {
+                // B/A = [E/(1-e^2) - K] / [K - E] in the classical form (cancellation-prone
+                // near the circle, so only checked away from it).
+                if ratio > 1.01 {
+                    let classical = (e / w - k) / (k - e);
+                    assert!(
+                        (classical / ratio - 1.0).abs() < 1e-10,
+                        "{ratio}: {classical}"
+                    );
+                }
+            }
+            let (m, n) = mn_exact(ratio).unwrap();
+            assert!((n / m - w.sqrt()).abs() < 1e-13 * (1.0 + n / m));
+            assert!(m >= 1.0 - 1e-15 && n <= 1.0 + 1e-15);
+        }
+        let (m1, n1) = mn_exact(1.0).unwrap();
+        assert!((m1 - 1.0).abs() < 1e-15 && (n1 - 1.0).abs() < 1e-15);
+        assert!(mn_exact(0.5).is_err());
+        assert!(mn_exact(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn table_error_is_below_1e_12() {
+        let table = HertzTable::get();
+        let mut worst = 0.0_f64;
+        let mut state = 42_u64;
+        for i in 0..4000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            // Dense near the circle and in the range that bogies use, plus the whole table.
+            let s = if i % 2 == 0 { u * 2.0 } else { u * TABLE_S_MAX };
+            let ratio = s.exp();
+            let (m, n) = mn_exact(ratio).unwrap();
+            let (mt, nt) = table.mn(ratio).unwrap();
+            worst = worst.max((mt / m - 1.0).abs()).max((nt / n - 1.0).abs());
+        }
+        assert!(worst < 1e-12, "worst relative table error {worst}");
+        // Beyond the table: exact.
+        assert_eq!(table.mn(1e7).unwrap(), mn_exact(1e7).unwrap());
+    }
+}

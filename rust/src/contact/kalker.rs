@@ -1,0 +1,268 @@
+//! Kalker's linear-theory creep coefficients C11, C22, C23 (Kalker 1990, table E3).
+//!
+//! The table (`python/bogie_rs/data/kalker_coefficients.csv`, with its sources) gives the
+//! coefficients at a/b = 0.1 ... 10 (19 distinct ratios) and Poisson's ratio 0, 0.25, 0.5.
+//! Interpolation, the same spec as the NumPy reference:
+//! - in `x = ln(a/b)`: a natural cubic spline through the 19 nodes, per coefficient and per
+//!   nu column; outside `[ln 0.1, ln 10]` the coefficient is clamped to its end value (a
+//!   documented clamp, not Kalker's asymptotics);
+//! - in nu: the quadratic Lagrange polynomial through nu = 0, 0.25, 0.5.
+//!
+//! Both steps are linear in the tabulated values, so the result is exact at the nodes and
+//! twice continuously differentiable in `ln(a/b)` and smooth in nu.
+
+use std::sync::OnceLock;
+
+use crate::error::{BogieError, Result};
+
+const KALKER_CSV: &str = include_str!("../../../python/bogie_rs/data/kalker_coefficients.csv");
+
+/// Number of distinct a/b nodes.
+pub const N_NODES: usize = 19;
+/// Poisson's ratios of the table columns.
+pub const NU_NODES: [f64; 3] = [0.0, 0.25, 0.5];
+
+/// The parsed table: nodes in `ln(a/b)` (ascending) and, for each coefficient (C11, C22,
+/// C23) and nu column, the values and the natural spline's second derivatives.
+pub struct KalkerTable {
+    /// `ln(a/b)` at the nodes, ascending.
+    pub x: [f64; N_NODES],
+    /// `values[c][j][k]`: coefficient c (0: C11, 1: C22, 2: C23) at `NU_NODES[j]`, node k.
+    pub values: [[[f64; N_NODES]; 3]; 3],
+    second: [[[f64; N_NODES]; 3]; 3],
+}
+
+/// Second derivatives of the natural cubic spline through `(x, y)` (tridiagonal solve).
+fn natural_spline_second_derivatives(x: &[f64; N_NODES], y: &[f64; N_NODES]) -> [f64; N_NODES] {
+    let n = N_NODES;
+    let mut m = [0.0; N_NODES];
+    let mut c = [0.0; N_NODES]; // modified super-diagonal
+    let mut d = [0.0; N_NODES]; // modified right-hand side
+    for i in 1..n - 1 {
+        let h0 = x[i] - x[i - 1];
+        let h1 = x[i + 1] - x[i];
+        let a = h0 / 6.0;
+        let b = (h0 + h1) / 3.0;
+        let cc = h1 / 6.0;
+        let rhs = (y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0;
+        // Thomas algorithm with m[0] = 0.
+        let denom = b - a * c[i - 1];
+        c[i] = cc / denom;
+        d[i] = (rhs - a * d[i - 1]) / denom;
+    }
+    for i in (1..n - 1).rev() {
+        m[i] = d[i] - c[i] * m[i + 1];
+    }
+    m
+}
+
+impl KalkerTable {
+    /// The shipped table, parsed on first use.
+    pub fn get() -> &'static KalkerTable {
+        static TABLE: OnceLock<KalkerTable> = OnceLock::new();
+        TABLE.get_or_init(|| {
+            KalkerTable::parse(KALKER_CSV).expect("the shipped Kalker table parses")
+        })
+    }
+
+    fn parse(text: &str) -> std::result::Result<Self, String> {
+        let mut rows: Vec<(f64, [f64; 9])> = Vec::new();
+        let mut header: Option<Vec<String>> = None;
+        for line in text
+            .lines()
+            .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            let Some(h) = &header else {
+                header = Some(cells.iter().map(|s| s.to_string()).collect());
+                continue;
+            };
+            let col = |name: &str| -> std::result::Result<f64, String> {
+                let i = h
+                    .iter()
+                    .position(|c| c == name)
+                    .ok_or(format!("no column {name}"))?;
+                cells[i].parse::<f64>().map_err(|e| format!("{name}: {e}"))
+            };
+            let ratio = col("ratio")?;
+            let a_over_b = match cells[0] {
+                "a/b" => ratio,
+                "b/a" => 1.0 / ratio,
+                other => return Err(format!("unknown branch {other}")),
+            };
+            let mut v = [0.0; 9];
+            for (c, coef) in ["C11", "C22", "C23"].iter().enumerate() {
+                for (j, nu) in ["nu0", "nu025", "nu05"].iter().enumerate() {
+                    v[3 * c + j] = col(&format!("{coef}_{nu}"))?;
+                }
+            }
+            rows.push((a_over_b.ln(), v));
+        }
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        rows.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
+        if rows.len() != N_NODES {
+            return Err(format!(
+                "expected {N_NODES} distinct a/b rows, got {}",
+                rows.len()
+            ));
+        }
+        let mut x = [0.0; N_NODES];
+        let mut values = [[[0.0; N_NODES]; 3]; 3];
+        for (k, (xk, v)) in rows.iter().enumerate() {
+            x[k] = *xk;
+            for c in 0..3 {
+                for j in 0..3 {
+                    values[c][j][k] = v[3 * c + j];
+                }
+            }
+        }
+        let mut second = [[[0.0; N_NODES]; 3]; 3];
+        for c in 0..3 {
+            for j in 0..3 {
+                second[c][j] = natural_spline_second_derivatives(&x, &values[c][j]);
+            }
+        }
+        Ok(KalkerTable { x, values, second })
+    }
+
+    /// The table's coefficients interpolated to one Poisson's ratio (a spline in ln(a/b)).
+    pub fn at_nu(&self, nu: f64) -> Result<KalkerAtNu> {
+        if !(nu.is_finite() && (0.0..=0.5).contains(&nu)) {
+            return Err(BogieError::argument("nu", nu, "finite and in [0, 0.5]"));
+        }
+        // Quadratic Lagrange weights through nu = 0, 0.25, 0.5.
+        let [n0, n1, n2] = NU_NODES;
+        let w = [
+            (nu - n1) * (nu - n2) / ((n0 - n1) * (n0 - n2)),
+            (nu - n0) * (nu - n2) / ((n1 - n0) * (n1 - n2)),
+            (nu - n0) * (nu - n1) / ((n2 - n0) * (n2 - n1)),
+        ];
+        let mut y = [[0.0; N_NODES]; 3];
+        let mut m = [[0.0; N_NODES]; 3];
+        for c in 0..3 {
+            for k in 0..N_NODES {
+                y[c][k] = (0..3).map(|j| w[j] * self.values[c][j][k]).sum();
+                m[c][k] = (0..3).map(|j| w[j] * self.second[c][j][k]).sum();
+            }
+        }
+        Ok(KalkerAtNu { x: self.x, y, m })
+    }
+}
+
+/// Kalker's coefficients at a fixed Poisson's ratio, as splines in `ln(a/b)`.
+#[derive(Debug, Clone)]
+pub struct KalkerAtNu {
+    x: [f64; N_NODES],
+    y: [[f64; N_NODES]; 3],
+    m: [[f64; N_NODES]; 3],
+}
+
+impl KalkerAtNu {
+    /// `(C11, C22, C23)` at the semi-axis ratio `a/b` (a rolling, b lateral), clamped to the
+    /// table's values outside `0.1 <= a/b <= 10`.
+    pub fn coefficients(&self, a_over_b: f64) -> [f64; 3] {
+        let x = a_over_b.ln().clamp(self.x[0], self.x[N_NODES - 1]);
+        // Interval k with x[k] <= x <= x[k+1].
+        let k = match self.x.binary_search_by(|v| v.total_cmp(&x)) {
+            Ok(i) => i.min(N_NODES - 2),
+            Err(i) => i.saturating_sub(1).min(N_NODES - 2),
+        };
+        let h = self.x[k + 1] - self.x[k];
+        let a = (self.x[k + 1] - x) / h;
+        let b = 1.0 - a;
+        let mut out = [0.0; 3];
+        for c in 0..3 {
+            let (y0, y1, m0, m1) = (
+                self.y[c][k],
+                self.y[c][k + 1],
+                self.m[c][k],
+                self.m[c][k + 1],
+            );
+            out[c] = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+        }
+        out
+    }
+}
+
+/// Kalker's `(C11, C22, C23)` for the semi-axis ratio `a/b > 0` and Poisson's ratio
+/// `0 <= nu <= 0.5`.
+pub fn kalker_coefficients(a_over_b: f64, nu: f64) -> Result<[f64; 3]> {
+    if !(a_over_b.is_finite() && a_over_b > 0.0) {
+        return Err(BogieError::argument("a_over_b", a_over_b, "finite and > 0"));
+    }
+    Ok(KalkerTable::get().at_nu(nu)?.coefficients(a_over_b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_at_every_node_and_nu() {
+        let t = KalkerTable::get();
+        for (j, &nu) in NU_NODES.iter().enumerate() {
+            for k in 0..N_NODES {
+                let c = kalker_coefficients(t.x[k].exp(), nu).unwrap();
+                for i in 0..3 {
+                    let want = t.values[i][j][k];
+                    assert!(
+                        (c[i] - want).abs() < 1e-12 * want.abs(),
+                        "C{i} nu={nu} node {k}"
+                    );
+                }
+            }
+        }
+        // Spot values straight from the CSV: a/b = 1, nu = 0.25 and b/a = 0.1, nu = 0.5.
+        let c = kalker_coefficients(1.0, 0.25).unwrap();
+        assert_eq!(c, [4.12, 3.67, 1.47]);
+        let c = kalker_coefficients(10.0, 0.5).unwrap();
+        assert!(
+            (c[0] - 12.9).abs() < 1e-12
+                && (c[1] - 16.0).abs() < 1e-12
+                && (c[2] - 18.0).abs() < 1e-12
+        );
+    }
+
+    #[test]
+    fn smooth_between_nodes_and_clamped_outside() {
+        let mut prev = kalker_coefficients(0.1, 0.3).unwrap();
+        let n = 4000;
+        for i in 1..=n {
+            let g = (0.1f64.ln() + (100f64).ln() * i as f64 / n as f64).exp();
+            let c = kalker_coefficients(g, 0.3).unwrap();
+            for k in 0..3 {
+                // Step in ln(a/b) is 1.2e-3; the coefficients change by a few per unit of x.
+                assert!((c[k] - prev[k]).abs() < 0.05, "jump at a/b = {g}");
+            }
+            prev = c;
+        }
+        assert_eq!(
+            kalker_coefficients(0.01, 0.3).unwrap(),
+            kalker_coefficients(0.1, 0.3).unwrap()
+        );
+        assert_eq!(
+            kalker_coefficients(50.0, 0.3).unwrap(),
+            kalker_coefficients(10.0, 0.3).unwrap()
+        );
+        assert!(kalker_coefficients(0.0, 0.3).is_err());
+        assert!(kalker_coefficients(1.0, 0.6).is_err());
+    }
+
+    #[test]
+    fn spline_is_natural_and_twice_differentiable() {
+        let t = KalkerTable::get();
+        let kn = t.at_nu(0.25).unwrap();
+        let f = |x: f64| kn.coefficients(x.exp())[0];
+        let h = 1e-4;
+        // Second derivative vanishes at both ends (natural spline).
+        for x0 in [t.x[0] + 2.0 * h, t.x[N_NODES - 1] - 2.0 * h] {
+            let d2 = (f(x0 + h) - 2.0 * f(x0) + f(x0 - h)) / (h * h);
+            assert!(d2.abs() < 0.05, "second derivative {d2} near the end");
+        }
+        // Continuous second derivative across an interior node.
+        let xk = t.x[7];
+        let left = (f(xk - h) - 2.0 * f(xk - 2.0 * h) + f(xk - 3.0 * h)) / (h * h);
+        let right = (f(xk + 3.0 * h) - 2.0 * f(xk + 2.0 * h) + f(xk + h)) / (h * h);
+        assert!((left - right).abs() < 0.05 * (1.0 + left.abs()));
+    }
+}

@@ -1,0 +1,274 @@
+//! Wheel/rail contact of the paper's section 4: Hertz ellipse (eqs 11-14) and Kalker's
+//! linear creep coefficients.
+//!
+//! Geometry (MODEL_NOTES): the wheel is a pure cone (transverse curvature 0) with rolling
+//! radius `r_w`; the rail is straight (rolling curvature 0) with transverse head radius
+//! `r'_r`; `phi` is the wheelset's yaw angle. Then eq 12 gives
+//! `K3 = (1/r_w + 1/r'_r) / 2` and the corrected eq 14
+//! `K4 = 1/2 sqrt(1/r_w^2 + 1/r'_r^2 - 2 cos(2 phi) / (r_w r'_r))`;
+//! `A = K3 - K4 <= B = K3 + K4`. The semi-axis `m c` lies along the direction of the
+//! smaller relative curvature: the rolling direction when `r_w >= r'_r` (the default).
+//!
+//! Creep forces in the sign convention of eqs 1-4: `U = f11 xi_x`,
+//! `S = f22 xi_y + f23 xi_s` with `f11 = G a b C11`, `f22 = G a b C22`,
+//! `f23 = G (a b)^(3/2) C23` (Kalker's form; the paper's `a b G C23` lacks the
+//! `sqrt(a b)`), `G = E / (2 (1 + nu))`.
+
+pub mod elliptic;
+pub mod hertz;
+pub mod kalker;
+
+use std::f64::consts::PI;
+
+use crate::error::{BogieError, Result};
+pub use hertz::HertzMethod;
+use hertz::HertzTable;
+use kalker::{KalkerAtNu, KalkerTable};
+
+/// The contact ellipse and creep coefficients of one wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPatch {
+    /// Semi-axis in the rolling direction, m.
+    pub a: f64,
+    /// Lateral semi-axis, m.
+    pub b: f64,
+    /// Hertz coefficient m (of the longer semi-axis), -.
+    pub m: f64,
+    /// Hertz coefficient n, -.
+    pub n: f64,
+    /// `acos(K4 / K3)`, rad.
+    pub theta: f64,
+    /// Kalker's C11, -.
+    pub c11: f64,
+    /// Kalker's C22, -.
+    pub c22: f64,
+    /// Kalker's C23, -.
+    pub c23: f64,
+    /// Longitudinal creep coefficient `G a b C11`, N.
+    pub f11: f64,
+    /// Lateral creep coefficient `G a b C22`, N.
+    pub f22: f64,
+    /// Lateral/spin creep coefficient `G (a b)^(3/2) C23`, N m.
+    pub f23: f64,
+}
+
+fn check(name: &str, value: f64, ok: bool, allowed: &str) -> Result<()> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(BogieError::argument(name, value, allowed))
+    }
+}
+
+/// Validated material and load data shared by all wheels.
+#[derive(Debug, Clone)]
+pub struct ContactModel {
+    q: f64,
+    rail_curvature: f64,
+    /// `K1 + K2 = 2 (1 - nu^2) / (pi E)`, 1/Pa.
+    k12: f64,
+    /// Shear modulus, Pa.
+    g: f64,
+    hertz: HertzMethod,
+    kalker: KalkerAtNu,
+}
+
+impl ContactModel {
+    /// Contact data for the load `q` (N), rail head radius (m), Young's modulus (Pa) and
+    /// Poisson's ratio, with the given Hertz method.
+    pub fn new(q: f64, rail_head_radius: f64, e: f64, nu: f64, hertz: HertzMethod) -> Result<Self> {
+        check("Q", q, q > 0.0, "finite and > 0 (N)")?;
+        check(
+            "rail_head_radius",
+            rail_head_radius,
+            rail_head_radius > 0.0,
+            "finite and > 0 (m)",
+        )?;
+        check("E", e, e > 0.0, "finite and > 0 (Pa)")?;
+        check("nu", nu, (0.0..0.5).contains(&nu), "finite and in [0, 0.5)")?;
+        Ok(ContactModel {
+            q,
+            rail_curvature: 1.0 / rail_head_radius,
+            k12: 2.0 * (1.0 - nu * nu) / (PI * e),
+            g: e / (2.0 * (1.0 + nu)),
+            hertz,
+            kalker: KalkerTable::get().at_nu(nu)?,
+        })
+    }
+
+    /// Curvature sums `(K3, K4)` of eqs 12 and 14 (corrected), 1/m.
+    fn curvatures(&self, wheel_radius: f64, yaw: f64) -> (f64, f64) {
+        let aw = 1.0 / wheel_radius;
+        let ar = self.rail_curvature;
+        let k3 = 0.5 * (aw + ar); // eq 12
+        let k4 = 0.5
+            * (aw * aw + ar * ar - 2.0 * aw * ar * (2.0 * yaw).cos())
+                .max(0.0)
+                .sqrt(); // eq 14
+        (k3, k4)
+    }
+
+    fn patch_with(&self, wheel_radius: f64, yaw: f64, tabulated: bool) -> Result<ContactPatch> {
+        check(
+            "wheel_radius",
+            wheel_radius,
+            wheel_radius > 0.0,
+            "finite and > 0 (m)",
+        )?;
+        if !yaw.is_finite() || yaw.abs() >= PI / 4.0 {
+            return Err(BogieError::NonFinite {
+                what: format!(
+                    "the contact geometry: wheelset yaw {yaw} rad is beyond pi/4, outside the model's small-angle range (the response blew up)"
+                ),
+            });
+        }
+        let (k3, k4) = self.curvatures(wheel_radius, yaw);
+        let ratio = ((k3 + k4) / (k3 - k4)).max(1.0);
+        let theta = (k4 / k3).clamp(0.0, 1.0).acos();
+        let (m, n) = match (self.hertz, tabulated) {
+            (HertzMethod::Exact, true) => HertzTable::get().mn(ratio)?,
+            (method, _) => hertz::mn(method, ratio)?,
+        };
+        let c = (3.0 * PI * self.q * self.k12 / (4.0 * k3)).cbrt(); // eq 11
+        let (a, b) = if 1.0 / wheel_radius <= self.rail_curvature {
+            (m * c, n * c)
+        } else {
+            (n * c, m * c)
+        };
+        let [c11, c22, c23] = self.kalker.coefficients(a / b);
+        let ab = a * b;
+        Ok(ContactPatch {
+            a,
+            b,
+            m,
+            n,
+            theta,
+            c11,
+            c22,
+            c23,
+            f11: self.g * ab * c11,
+            f22: self.g * ab * c22,
+            f23: self.g * ab * ab.sqrt() * c23,
+        })
+    }
+
+    /// The contact patch of a wheel with rolling radius `wheel_radius` (m) on a wheelset
+    /// yawed by `yaw` (rad), with the Hertz coefficients solved exactly.
+    pub fn patch(&self, wheel_radius: f64, yaw: f64) -> Result<ContactPatch> {
+        self.patch_with(wheel_radius, yaw, false)
+    }
+
+    /// As [`ContactModel::patch`] but with exact Hertz coefficients from [`HertzTable`]
+    /// (relative error < 1e-12): the form used inside the equations of motion.
+    pub fn patch_fast(&self, wheel_radius: f64, yaw: f64) -> Result<ContactPatch> {
+        self.patch_with(wheel_radius, yaw, true)
+    }
+}
+
+/// The contact patch for one wheel: load `q` (N), wheel rolling radius and rail head
+/// radius (m), Young's modulus `e` (Pa), Poisson's ratio `nu`, yaw angle (rad).
+pub fn contact_patch(
+    q: f64,
+    wheel_radius: f64,
+    rail_head_radius: f64,
+    e: f64,
+    nu: f64,
+    yaw: f64,
+    hertz: HertzMethod,
+) -> Result<ContactPatch> {
+    ContactModel::new(q, rail_head_radius, e, nu, hertz)?.patch(wheel_radius, yaw)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::BogieParams;
+
+    #[test]
+    fn default_contact_gives_the_default_adhesion_coefficients() {
+        // default_bogie.toml: mu_x = f11/Q = 168.9, mu_y = f22/Q = 152.3 (exact Hertz). Our
+        // interpolation of Kalker's table (spline in ln(a/b), quadratic in nu) gives 168.96
+        // and 152.08: within 0.15 %, the file's values being rounded from another scheme.
+        let p = BogieParams::default();
+        let c = contact_patch(
+            p.Q,
+            p.r0,
+            p.rail_head_radius,
+            p.E,
+            p.nu,
+            0.0,
+            HertzMethod::Exact,
+        )
+        .unwrap();
+        assert!(
+            (c.f11 / p.Q / p.mu_x - 1.0).abs() < 2e-3,
+            "f11/Q = {}",
+            c.f11 / p.Q
+        );
+        assert!(
+            (c.f22 / p.Q / p.mu_y - 1.0).abs() < 2e-3,
+            "f22/Q = {}",
+            c.f22 / p.Q
+        );
+        assert!(c.a > c.b, "r0 > rail head radius: the longer axis rolls");
+        // The Shabana fit gives about 5 % more lateral creep (the file's comment).
+        let s = contact_patch(
+            p.Q,
+            p.r0,
+            p.rail_head_radius,
+            p.E,
+            p.nu,
+            0.0,
+            HertzMethod::Shabana,
+        )
+        .unwrap();
+        let excess = s.f22 / c.f22 - 1.0;
+        assert!((0.03..0.07).contains(&excess), "Shabana excess {excess}");
+    }
+
+    #[test]
+    fn hertz_size_and_load_scaling() {
+        // Semi-axes grow as Q^(1/3); the creep coefficients as Q^(2/3) at fixed a/b.
+        let m = ContactModel::new(1e4, 0.3, 2.1e11, 0.3, HertzMethod::Exact).unwrap();
+        let m8 = ContactModel::new(8e4, 0.3, 2.1e11, 0.3, HertzMethod::Exact).unwrap();
+        let (p1, p8) = (m.patch(0.45, 0.0).unwrap(), m8.patch(0.45, 0.0).unwrap());
+        assert!((p8.a / p1.a - 2.0).abs() < 1e-12 && (p8.b / p1.b - 2.0).abs() < 1e-12);
+        assert!((p8.f11 / p1.f11 - 4.0).abs() < 1e-12);
+        assert!((p8.f23 / p1.f23 - 8.0).abs() < 1e-12);
+        // Equal curvatures: a circle.
+        let c = m.patch(0.3, 0.0).unwrap();
+        assert!((c.a - c.b).abs() < 1e-15 && (c.m - 1.0).abs() < 1e-15);
+        // A wheel radius below the rail head radius turns the ellipse.
+        let t = m.patch(0.2, 0.0).unwrap();
+        assert!(t.b > t.a);
+    }
+
+    #[test]
+    fn fast_patch_equals_exact_patch() {
+        let m = ContactModel::new(6e4, 0.3, 2.1e11, 0.3, HertzMethod::Exact).unwrap();
+        for (r, yaw) in [(0.45, 0.0), (0.4467, 0.002), (0.453, -0.01), (0.31, 0.0)] {
+            let (a, b) = (m.patch(r, yaw).unwrap(), m.patch_fast(r, yaw).unwrap());
+            for (x, y) in [
+                (a.a, b.a),
+                (a.b, b.b),
+                (a.f11, b.f11),
+                (a.f22, b.f22),
+                (a.f23, b.f23),
+            ] {
+                assert!((x / y - 1.0).abs() < 1e-11, "{x} vs {y} at r = {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn bad_contact_input_is_refused() {
+        assert!(ContactModel::new(0.0, 0.3, 2.1e11, 0.3, HertzMethod::Exact).is_err());
+        assert!(ContactModel::new(1e4, -0.3, 2.1e11, 0.3, HertzMethod::Exact).is_err());
+        assert!(ContactModel::new(1e4, 0.3, 0.0, 0.3, HertzMethod::Exact).is_err());
+        assert!(ContactModel::new(1e4, 0.3, 2.1e11, 0.5, HertzMethod::Exact).is_err());
+        let m = ContactModel::new(1e4, 0.3, 2.1e11, 0.3, HertzMethod::Exact).unwrap();
+        assert!(m.patch(0.0, 0.0).is_err());
+        assert!(m.patch(f64::NAN, 0.0).is_err());
+        assert!(HertzMethod::parse("hertz").is_err());
+    }
+}

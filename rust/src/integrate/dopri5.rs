@@ -1,0 +1,345 @@
+//! Adaptive Dormand-Prince 5(4) with dense output (Dormand & Prince 1980; step control
+//! and continuous extension as in Hairer, Norsett & Wanner, "Solving Ordinary
+//! Differential Equations I", section II.4-II.6). SciPy calls this method "RK45".
+
+use crate::error::{BogieError, Result};
+use crate::integrate::{allocate, check_finite, check_grid, State};
+
+// Butcher tableau (c, a) and the 5th-order weights b (= last row of a: FSAL).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+// Error estimate: b - b* (5th minus embedded 4th order weights).
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Continuous extension of order 4 (Hairer's dense output coefficients).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Options of [`dopri5`].
+#[derive(Debug, Clone, Copy)]
+pub struct Dopri5Options {
+    /// Relative tolerance (> 0).
+    pub rtol: f64,
+    /// Absolute tolerance (> 0), in the state's units.
+    pub atol: f64,
+    /// Cap on the number of attempted steps.
+    pub max_steps: usize,
+}
+
+impl Default for Dopri5Options {
+    fn default() -> Self {
+        Dopri5Options {
+            rtol: 1e-8,
+            atol: 1e-12,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+/// Counters of one [`dopri5`] run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Dopri5Stats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Right-hand side evaluations.
+    pub evaluations: usize,
+}
+
+fn error_norm(err: &State, x: &State, y: &State, o: &Dopri5Options) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..8 {
+        let sc = o.atol + o.rtol * x[i].abs().max(y[i].abs());
+        sum += (err[i] / sc).powi(2);
+    }
+    (sum / 8.0).sqrt()
+}
+
+/// Integrates `x' = f(t, x)` from `x(0) = x0` and returns the states at `t_k = k dt_out`,
+/// `k = 0..=n_out`, from the method's dense output. Steps are chosen by the error control.
+pub fn dopri5<F>(
+    mut f: F,
+    x0: State,
+    dt_out: f64,
+    n_out: usize,
+    opts: Dopri5Options,
+) -> Result<(Vec<State>, Dopri5Stats)>
+where
+    F: FnMut(f64, &State) -> Result<State>,
+{
+    check_grid(dt_out, n_out)?;
+    for (name, v) in [("rtol", opts.rtol), ("atol", opts.atol)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(BogieError::argument(name, v, "finite and > 0"));
+        }
+    }
+    let mut out = allocate(n_out)?;
+    let mut stats = Dopri5Stats::default();
+    check_finite(&x0, 0, dt_out)?;
+    out.push(x0);
+    let t_end = n_out as f64 * dt_out;
+    if n_out == 0 {
+        return Ok((out, stats));
+    }
+    let mut eval = |t: f64, x: &State, stats: &mut Dopri5Stats| -> Result<State> {
+        stats.evaluations += 1;
+        let d = f(t, x)?;
+        if d.iter().all(|v| v.is_finite()) {
+            Ok(d)
+        } else {
+            Err(BogieError::NonFinite {
+                what: format!("the right-hand side at t = {t} s"),
+            })
+        }
+    };
+
+    let mut t = 0.0;
+    let mut x = x0;
+    let mut k1 = eval(t, &x, &mut stats)?;
+
+    // Initial step (Hairer, Norsett & Wanner II.4).
+    let sc = |x: &State| x.map(|v| opts.atol + opts.rtol * v.abs());
+    let norm = |v: &State, s: &State| (v.component_div(s).norm_squared() / 8.0).sqrt();
+    let s0 = sc(&x);
+    let d0 = norm(&x, &s0);
+    let d1 = norm(&k1, &s0);
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let h0 = h0.min(t_end);
+    let k_probe = eval(h0, &(x + k1 * h0), &mut stats)?;
+    let d2 = norm(&(k_probe - k1), &s0) / h0;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(0.2)
+    };
+    let mut h = (100.0 * h0).min(h1).min(t_end);
+
+    let mut next_out = 1usize;
+    let mut last_rejected = false;
+    while next_out <= n_out {
+        if stats.accepted + stats.rejected >= opts.max_steps {
+            return Err(BogieError::NoConvergence {
+                what: format!("Dormand-Prince integration (reached t = {t} s of {t_end} s)"),
+                max_iterations: opts.max_steps,
+            });
+        }
+        if h < 16.0 * f64::EPSILON * t.abs().max(dt_out) {
+            return Err(BogieError::NonFinite {
+                what: format!("the Dormand-Prince step size at t = {t} s (step underflow: the solution is singular or blows up)"),
+            });
+        }
+        let last = t + h >= t_end * (1.0 - 4.0 * f64::EPSILON);
+        if last {
+            h = t_end - t;
+        }
+        let k2 = eval(t + C2 * h, &(x + k1 * (h * A21)), &mut stats)?;
+        let k3 = eval(t + C3 * h, &(x + (k1 * A31 + k2 * A32) * h), &mut stats)?;
+        let k4 = eval(
+            t + C4 * h,
+            &(x + (k1 * A41 + k2 * A42 + k3 * A43) * h),
+            &mut stats,
+        )?;
+        let k5 = eval(
+            t + C5 * h,
+            &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+            &mut stats,
+        )?;
+        let k6 = eval(
+            t + h,
+            &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+            &mut stats,
+        )?;
+        let y = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
+        let k7 = eval(t + h, &y, &mut stats)?;
+        let err_vec = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+        let err = error_norm(&err_vec, &x, &y, &opts);
+        if err <= 1.0 {
+            stats.accepted += 1;
+            // Dense output on (t, t + h].
+            let t_new = if last { t_end } else { t + h };
+            let ydiff = y - x;
+            let bspl = k1 * h - ydiff;
+            let r4 = ydiff - k7 * h - bspl;
+            let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
+            while next_out <= n_out {
+                let tk = next_out as f64 * dt_out;
+                if tk > t_new && !(last && next_out == n_out) {
+                    break;
+                }
+                let xk = if next_out == n_out && last {
+                    y
+                } else {
+                    let th = (tk - t) / h;
+                    let th1 = 1.0 - th;
+                    x + (ydiff + (bspl + (r4 + r5 * th1) * th) * th1) * th
+                };
+                check_finite(&xk, next_out, dt_out)?;
+                out.push(xk);
+                next_out += 1;
+            }
+            t = t_new;
+            x = y;
+            k1 = k7; // first same as last
+            let mut fac = if err == 0.0 {
+                10.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 10.0)
+            };
+            if last_rejected {
+                fac = fac.min(1.0);
+            }
+            last_rejected = false;
+            h *= fac;
+        } else {
+            stats.rejected += 1;
+            last_rejected = true;
+            h *= (0.9 * err.powf(-0.2)).max(0.2);
+        }
+    }
+    Ok((out, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::analytic;
+    use crate::model::{simplified_state_matrices, Mat8};
+    use crate::params::BogieParams;
+
+    #[test]
+    fn tableau_is_consistent() {
+        // Row sums equal c; b sums to 1; the embedded weights also sum to 1 (e sums to 0).
+        assert!((A21 - C2).abs() < 1e-16);
+        assert!((A31 + A32 - C3).abs() < 1e-15);
+        assert!((A41 + A42 + A43 - C4).abs() < 1e-14);
+        assert!((A51 + A52 + A53 + A54 - C5).abs() < 1e-14);
+        assert!((A61 + A62 + A63 + A64 + A65 - 1.0).abs() < 1e-14);
+        assert!((B1 + B3 + B4 + B5 + B6 - 1.0).abs() < 1e-15);
+        assert!((E1 + E3 + E4 + E5 + E6 + E7).abs() < 1e-16);
+        // Fifth-order conditions sum b_i c_i^(q-1) = 1/q.
+        let c = [0.0, C2, C3, C4, C5, 1.0];
+        let b = [B1, 0.0, B3, B4, B5, B6];
+        for q in 1..=5 {
+            let s: f64 = (0..6).map(|i| b[i] * c[i].powi(q - 1)).sum();
+            assert!(
+                (s - 1.0 / q as f64).abs() < 1e-14,
+                "order condition q = {q}"
+            );
+        }
+    }
+
+    fn bogie(v: f64) -> Mat8 {
+        simplified_state_matrices(&BogieParams::default()).at(v)
+    }
+
+    #[test]
+    fn meets_its_tolerance_against_the_exact_solution() {
+        for v in [55.0, 65.0] {
+            let a = bogie(v);
+            let x0 = State::from_column_slice(&[1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+            let exact = analytic(&a, x0, 1e-3, 3000).unwrap();
+            for rtol in [1e-6, 1e-9] {
+                let opts = Dopri5Options {
+                    rtol,
+                    atol: rtol * 1e-3,
+                    ..Default::default()
+                };
+                let (ys, stats) = dopri5(|_, x| Ok(a * x), x0, 1e-3, 3000, opts).unwrap();
+                assert_eq!(ys.len(), 3001);
+                let scale = exact.iter().map(|x| x.amax()).fold(0.0, f64::max);
+                let worst = ys
+                    .iter()
+                    .zip(&exact)
+                    .map(|(y, e)| (y - e).amax())
+                    .fold(0.0, f64::max);
+                // Global error of a few hundred times the local tolerance over 3 s.
+                assert!(
+                    worst < 300.0 * rtol * scale,
+                    "V={v} rtol={rtol}: {worst} vs {scale}"
+                );
+                assert!(stats.accepted > 0 && stats.evaluations > 6 * stats.accepted);
+            }
+        }
+    }
+
+    #[test]
+    fn dense_output_is_fourth_order() {
+        // Fixed steps (tolerances loose, forced by one big step per output) would need an
+        // option; instead compare the dense values between two step-size regimes: halving
+        // the tolerance by 2^5 halves the step, and the dense error drops by ~2^4..2^5.
+        let mut a = Mat8::zeros();
+        for b in 0..4 {
+            a[(2 * b, 2 * b + 1)] = 1.0;
+            a[(2 * b + 1, 2 * b)] = -((b + 1) as f64).powi(2);
+        }
+        let x0 = State::from_column_slice(&[1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0]);
+        let exact = analytic(&a, x0, 0.01, 1000).unwrap();
+        let err = |rtol: f64| {
+            let o = Dopri5Options {
+                rtol,
+                atol: rtol,
+                ..Default::default()
+            };
+            let (ys, _) = dopri5(|_, x| Ok(a * x), x0, 0.01, 1000, o).unwrap();
+            ys.iter()
+                .zip(&exact)
+                .map(|(y, e)| (y - e).amax())
+                .fold(0.0, f64::max)
+        };
+        let (e1, e2) = (err(1e-5), err(1e-5 / 32.0));
+        assert!(e1 / e2 > 8.0, "dense output error ratio {}", e1 / e2);
+    }
+
+    #[test]
+    fn blow_up_and_bad_options_are_errors() {
+        let x0 = State::from_element(1.0);
+        let grow = |_: f64, x: &State| Ok(x.map(|v| v * v));
+        assert!(dopri5(grow, x0, 0.1, 20, Dopri5Options::default()).is_err());
+        let bad = Dopri5Options {
+            rtol: 0.0,
+            ..Default::default()
+        };
+        assert!(dopri5(|_, x: &State| Ok(*x), x0, 0.1, 2, bad).is_err());
+        let capped = Dopri5Options {
+            max_steps: 3,
+            ..Default::default()
+        };
+        let r = dopri5(|_, x: &State| Ok(-x * 1e3), x0, 1.0, 10, capped);
+        assert!(matches!(r, Err(BogieError::NoConvergence { .. })));
+    }
+}

@@ -1,0 +1,284 @@
+//! The paper's "nonlinear" model (section 4): eqs 1-4 with Kalker's creep forces on a Hertz
+//! ellipse whose size follows the state, and its linearisation about the centred position.
+//!
+//! Each wheel's rolling radius follows the conicity terms of eq 5 (MODEL_NOTES):
+//! `r_1 = r0 - delta0 (y_f + l psi_f / 2)`, `r_4 = r0 + delta0 (y_f + l psi_f / 2)`,
+//! `r_2 = r0 - delta0 (y_r - l psi_r / 2)`, `r_3 = r0 + delta0 (y_r - l psi_r / 2)`;
+//! the contact ellipse of each wheel (yawed by its wheelset's `psi`) gives `f11, f22, f23`
+//! at every right-hand-side call. Wheels 1, 4 are on the front wheelset, 2, 3 on the rear.
+
+use crate::contact::{ContactModel, ContactPatch, HertzMethod};
+use crate::error::{BogieError, Result};
+use crate::integrate::State;
+use crate::model::{self, Creep, Mat4, StateMatrices};
+use crate::params::BogieParams;
+
+/// Which creep law the linear analysis uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactLaw {
+    /// Eq 6: `U = mu_x Q xi_x`, `S = mu_y Q xi_y`.
+    Simplified,
+    /// Kalker's linear theory on the Hertz ellipse, at the centred position.
+    Kalker(HertzMethod),
+}
+
+impl ContactLaw {
+    /// Parses `contact` ("simplified" or "kalker") with `hertz` ("exact" or "shabana").
+    pub fn parse(contact: &str, hertz: &str) -> Result<Self> {
+        let hertz = HertzMethod::parse(hertz)?;
+        match contact {
+            "simplified" => Ok(ContactLaw::Simplified),
+            "kalker" => Ok(ContactLaw::Kalker(hertz)),
+            other => Err(BogieError::argument(
+                "contact",
+                format!("{other:?}"),
+                "\"simplified\" or \"kalker\"",
+            )),
+        }
+    }
+}
+
+/// The contact model of a parameter set.
+pub fn contact_model(p: &BogieParams, hertz: HertzMethod) -> Result<ContactModel> {
+    ContactModel::new(p.Q, p.rail_head_radius, p.E, p.nu, hertz)
+}
+
+/// Creep coefficients of Kalker's theory at the centred position (radius r0, no yaw).
+pub fn linearised_creep(p: &BogieParams, hertz: HertzMethod) -> Result<Creep> {
+    let c = contact_model(p, hertz)?.patch(p.r0, 0.0)?;
+    Ok(Creep {
+        f11: c.f11,
+        f22: c.f22,
+        f23: c.f23,
+    })
+}
+
+/// The adhesion coefficients `(mu_x, mu_y) = (f11 / Q, f22 / Q)` that make the simplified
+/// model equal to Kalker's at the centred position (apart from the spin term).
+pub fn mu_from_contact(p: &BogieParams, hertz: HertzMethod) -> Result<(f64, f64)> {
+    let c = linearised_creep(p, hertz)?;
+    Ok((c.f11 / p.Q, c.f22 / p.Q))
+}
+
+/// The creep coefficients of a contact law.
+pub fn creep_for(p: &BogieParams, law: ContactLaw) -> Result<Creep> {
+    match law {
+        ContactLaw::Simplified => Ok(Creep::simplified(p)),
+        ContactLaw::Kalker(h) => linearised_creep(p, h),
+    }
+}
+
+/// The split state matrix `A(V) = A0 + A1 / V` for a contact law (eq 15).
+pub fn state_matrices_for(p: &BogieParams, law: ContactLaw) -> Result<StateMatrices> {
+    Ok(model::state_matrices(&model::system_matrices(
+        p,
+        &creep_for(p, law)?,
+    )))
+}
+
+/// Creep forces and contact patches of the four wheels at one state.
+#[derive(Debug, Clone, Copy)]
+pub struct WheelContacts {
+    /// Contact patch of wheels 1..4.
+    pub patch: [ContactPatch; 4],
+    /// Rolling radius of wheels 1..4, m.
+    pub radius: [f64; 4],
+    /// Longitudinal creep force U_i, N.
+    pub u: [f64; 4],
+    /// Lateral creep force S_i, N.
+    pub s: [f64; 4],
+}
+
+/// The nonlinear equations of motion at one speed.
+#[derive(Debug, Clone)]
+pub struct KalkerModel {
+    p: BogieParams,
+    v: f64,
+    contact: ContactModel,
+    inv_m: [f64; 4],
+    c0: Mat4,
+    k_susp: Mat4,
+}
+
+impl KalkerModel {
+    /// The model of `p` at speed `v` (m/s, > 0) with the given Hertz method.
+    pub fn new(p: &BogieParams, v: f64, hertz: HertzMethod) -> Result<Self> {
+        p.validate()?;
+        crate::sweep::check_speed("V", v)?;
+        // The suspension part of eqs 1-4: the matrices of eqs 7-10 without creep.
+        let no_creep = Creep {
+            f11: 0.0,
+            f22: 0.0,
+            f23: 0.0,
+        };
+        let sys = model::system_matrices(p, &no_creep);
+        Ok(KalkerModel {
+            p: *p,
+            v,
+            contact: contact_model(p, hertz)?,
+            inv_m: [1.0 / p.m_f, 1.0 / p.m_r, 1.0 / p.I_f, 1.0 / p.I_r],
+            c0: sys.c0,
+            k_susp: sys.k,
+        })
+    }
+
+    /// Rolling radii of wheels 1..4 at the displacements `q` (m).
+    pub fn wheel_radii(&self, q: &[f64]) -> [f64; 4] {
+        let p = &self.p;
+        let front = p.delta0 * (q[0] + 0.5 * p.l * q[2]);
+        let rear = p.delta0 * (q[1] - 0.5 * p.l * q[3]);
+        [p.r0 - front, p.r0 - rear, p.r0 + rear, p.r0 + front]
+    }
+
+    fn contacts_with(&self, x: &State, fast: bool) -> Result<WheelContacts> {
+        let p = &self.p;
+        let v = self.v;
+        let (yf, yr, pf, pr) = (x[0], x[1], x[2], x[3]);
+        let (dyf, dyr, dpf, dpr) = (x[4], x[5], x[6], x[7]);
+        let radius = self.wheel_radii(&[yf, yr, pf, pr]);
+        if let Some(i) = radius.iter().position(|r| !(r.is_finite() && *r > 0.0)) {
+            return Err(BogieError::NonFinite {
+                what: format!(
+                    "the rolling radius of wheel {} ({} m): the lateral displacement exceeds what conical wheels allow",
+                    i + 1,
+                    radius[i]
+                ),
+            });
+        }
+        let yaw = [pf, pr, pr, pf];
+        let mut patch = [None; 4];
+        for i in 0..4 {
+            patch[i] = Some(if fast {
+                self.contact.patch_fast(radius[i], yaw[i])?
+            } else {
+                self.contact.patch(radius[i], yaw[i])?
+            });
+        }
+        let patch = patch.map(|c| c.expect("all four wheels computed"));
+        let (s, l, d0, r0) = (p.s, p.l, p.delta0, p.r0);
+        // eq 5a-5d
+        let xi_x = [
+            -s * dpf / (2.0 * v) - d0 * yf / r0 - l * d0 * pf / (2.0 * r0),
+            -s * dpr / (2.0 * v) - d0 * yr / r0 + l * d0 * pr / (2.0 * r0),
+            s * dpr / (2.0 * v) + d0 * yr / r0 - l * d0 * pr / (2.0 * r0),
+            s * dpf / (2.0 * v) + d0 * yf / r0 + l * d0 * pf / (2.0 * r0),
+        ];
+        let lat_f = dyf / v + l * dpf / (2.0 * v) - pf;
+        let lat_r = dyr / v - l * dpr / (2.0 * v) - pr;
+        let xi_y = [lat_f, lat_r, lat_r, lat_f];
+        let xi_s = [dpf / v, dpr / v, dpr / v, dpf / v];
+        let mut u = [0.0; 4];
+        let mut sf = [0.0; 4];
+        for i in 0..4 {
+            u[i] = patch[i].f11 * xi_x[i];
+            sf[i] = patch[i].f22 * xi_y[i] + patch[i].f23 * xi_s[i];
+        }
+        Ok(WheelContacts {
+            patch,
+            radius,
+            u,
+            s: sf,
+        })
+    }
+
+    /// Contact patches and creep forces of the four wheels at the state `x` (exact Hertz
+    /// solution, for reporting).
+    pub fn contacts(&self, x: &State) -> Result<WheelContacts> {
+        self.contacts_with(x, false)
+    }
+
+    /// The right-hand side `x' = f(x)` of eqs 1-4.
+    pub fn rhs(&self, x: &State) -> Result<State> {
+        let c = self.contacts_with(x, true)?;
+        let q = x.fixed_rows::<4>(0);
+        let qd = x.fixed_rows::<4>(4);
+        // The creep terms of eqs 1-4: S1 + S4, S2 + S3, -(s/2)(U1 - U4), -(s/2)(U2 - U3).
+        let half_s = 0.5 * self.p.s;
+        let creep = nalgebra::Vector4::new(
+            c.s[0] + c.s[3],
+            c.s[1] + c.s[2],
+            -half_s * (c.u[0] - c.u[3]),
+            -half_s * (c.u[1] - c.u[2]),
+        );
+        let force = -(self.c0 * qd) - self.k_susp * q - creep;
+        let mut out = State::zeros();
+        for i in 0..4 {
+            out[i] = x[4 + i];
+            out[4 + i] = force[i] * self.inv_m[i];
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::rk4;
+
+    #[test]
+    fn centred_rhs_equals_the_linearised_state_matrix_for_small_states() {
+        let p = BogieParams::default();
+        let model = KalkerModel::new(&p, 60.0, HertzMethod::Exact).unwrap();
+        let a = state_matrices_for(&p, ContactLaw::Kalker(HertzMethod::Exact))
+            .unwrap()
+            .at(60.0);
+        for j in 0..8 {
+            let mut x = State::zeros();
+            let h = 1e-9;
+            x[j] = h;
+            let col = (model.rhs(&x).unwrap() - model.rhs(&(-x)).unwrap()) / (2.0 * h);
+            for i in 0..8 {
+                let tol = 1e-5 * (1.0 + a.column(j).amax());
+                assert!(
+                    (col[i] - a[(i, j)]).abs() < tol,
+                    "A[{i},{j}]: {} vs {}",
+                    col[i],
+                    a[(i, j)]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn kalker_without_spin_is_the_simplified_model_with_mu_from_contact() {
+        let p = BogieParams::default();
+        let creep = linearised_creep(&p, HertzMethod::Exact).unwrap();
+        let (mx, my) = mu_from_contact(&p, HertzMethod::Exact).unwrap();
+        let q = BogieParams {
+            mu_x: mx,
+            mu_y: my,
+            ..p
+        };
+        let no_spin =
+            model::state_matrices(&model::system_matrices(&p, &Creep { f23: 0.0, ..creep }));
+        let simplified = model::simplified_state_matrices(&q);
+        assert!((no_spin.a0 - simplified.a0).amax() <= 1e-12 * simplified.a0.amax());
+        assert!((no_spin.a1 - simplified.a1).amax() <= 1e-12 * simplified.a1.amax());
+    }
+
+    #[test]
+    fn default_set_decays_at_55_and_grows_at_65() {
+        let p = BogieParams::default();
+        let x0 = State::from_column_slice(&[1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        // 5 s: at 65 m/s the response grows by e^4 or so, and by 10 s it would leave the
+        // small-angle range of the model (no flange contact limits it).
+        let amplitude = |v: f64| {
+            let m = KalkerModel::new(&p, v, HertzMethod::Exact).unwrap();
+            let ys = rk4(|_, x| m.rhs(x), x0, 1e-3, 5_000).unwrap();
+            let late = ys[4000..].iter().map(|y| y[0].abs()).fold(0.0, f64::max);
+            let early = ys[..1000].iter().map(|y| y[0].abs()).fold(0.0, f64::max);
+            late / early
+        };
+        assert!(amplitude(55.0) < 0.5, "55 m/s should decay");
+        assert!(amplitude(65.0) > 2.0, "65 m/s should grow");
+    }
+
+    #[test]
+    fn wheel_radius_limit_is_an_error() {
+        let p = BogieParams::default();
+        let m = KalkerModel::new(&p, 60.0, HertzMethod::Exact).unwrap();
+        let mut x = State::zeros();
+        x[0] = 10.0; // 10 m aside: r0 - delta0 y < 0
+        assert!(matches!(m.rhs(&x), Err(BogieError::NonFinite { .. })));
+    }
+}

@@ -1,0 +1,295 @@
+"""Time responses: Rust's RK4 and matrix-exponential solutions against the NumPy reference."""
+
+from __future__ import annotations
+
+import math
+import time
+import tracemalloc
+
+import numpy as np
+import pytest
+from conftest import random_param_sets
+
+import bogie_rs as br
+from bogie_rs import BogieParams
+from bogie_rs import reference as ref
+
+X0 = np.array([1e-3, -5e-4, 2e-3, 0.0, 0.0, 0.01, 0.0, -0.02])
+RANDOM_SETS: list[BogieParams] = random_param_sets(seed=202, n=50)
+
+
+def relative_error(actual: np.ndarray, expected: np.ndarray) -> float:
+    """Largest deviation relative to the largest entry of the expected response."""
+    assert actual.shape == expected.shape
+    return float(np.abs(actual - expected).max() / np.abs(expected).max())
+
+
+def expm_tolerance(p: BogieParams, V: float, t_end: float) -> float:
+    """Relative accuracy to expect of the reference's ``expm(A t)`` (scaling and squaring):
+    its rounding error grows with ``||A t||``, so strongly unstable or stiff cases carry a
+    proportionally larger tolerance (never looser than 1e-14 ||A t||_1)."""
+    return max(1e-10, 1e-14 * float(np.linalg.norm(ref.state_matrix(p, V), 1)) * t_end)
+
+
+def eigen_solution(
+    p: BogieParams, V: float, t: np.ndarray, x0: np.ndarray
+) -> tuple[np.ndarray, float]:
+    """A third solution, ``W exp(Lambda t) W^-1 x0`` from NumPy's eigendecomposition of the
+    reference state matrix, and a tolerance scaled by the condition number of W."""
+    lam, W = np.linalg.eig(ref.state_matrix(p, V))
+    c = np.linalg.solve(W, x0)
+    y = np.array([(W @ (np.exp(lam * tk) * c)).real for tk in t])
+    return y, 1e-13 * float(np.linalg.cond(W))
+
+
+# ---------------------------------------------------------------------------------------
+# Against the reference
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("V", [55.0, 65.0])
+def test_rk4_equals_reference_rk4(default_params: BogieParams, V: float) -> None:
+    sim = br.simulate(default_params, V, 2.0, 1e-3, x0=X0, method="rk4")
+    t_ref, y_ref = ref.simulate_rk4(default_params, V, 2.0, 1e-3, X0)
+    np.testing.assert_array_equal(sim.t, t_ref)
+    assert sim.y.shape == (2001, 8) and sim.y.dtype == np.float64
+    assert relative_error(sim.y, y_ref) < 1e-12
+
+
+@pytest.mark.parametrize("V", [55.0, 65.0])
+def test_analytic_equals_reference_expm(default_params: BogieParams, V: float) -> None:
+    sim = br.simulate(default_params, V, 2.0, 1e-3, x0=X0, method="analytic")
+    y_ref = ref.simulate_analytic(default_params, V, sim.t, X0)
+    assert relative_error(sim.y, y_ref) < expm_tolerance(default_params, V, 2.0)
+    y_eig, tol = eigen_solution(default_params, V, sim.t, X0)
+    assert relative_error(sim.y, y_eig) < tol
+    np.testing.assert_array_equal(sim.y[0], X0)
+
+
+@pytest.mark.parametrize("index", range(len(RANDOM_SETS)))
+def test_random_sets_against_reference(index: int) -> None:
+    p = RANDOM_SETS[index]
+    rng = np.random.default_rng(300 + index)
+    V = float(rng.uniform(10.0, 250.0))
+    x0 = rng.normal(size=8) * np.array([1e-3, 1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2, 1e-2])
+    radius = float(np.abs(ref.eigenvalues(p, V)).max())
+    dt = 0.5 / radius  # inside RK4's stability region for every mode
+    t_end = 200 * dt
+    sim = br.simulate(p, V, t_end, dt, x0=x0, method="rk4")
+    t_ref, y_ref = ref.simulate_rk4(p, V, t_end, dt, x0)
+    np.testing.assert_array_equal(sim.t, t_ref)
+    assert relative_error(sim.y, y_ref) < 1e-12
+    exact = br.simulate(p, V, 0.5, 0.01, x0=x0, method="analytic")
+    y_ref = ref.simulate_analytic(p, V, exact.t, x0)
+    assert relative_error(exact.y, y_ref) < expm_tolerance(p, V, 0.5)
+    y_eig, tol = eigen_solution(p, V, exact.t, x0)
+    assert relative_error(exact.y, y_eig) < tol
+
+
+@pytest.mark.parametrize("V", [55.0, 65.0])
+def test_rk4_converges_to_analytic_at_fourth_order(default_params: BogieParams, V: float) -> None:
+    errors = []
+    exact_ref = ref.simulate_analytic(default_params, V, [0.4], X0)[0]
+    for dt in (2e-3, 1e-3, 5e-4):
+        rk4 = br.simulate(default_params, V, 0.4, dt, x0=X0, method="rk4")
+        exact = br.simulate(default_params, V, 0.4, dt, x0=X0, method="analytic")
+        assert rk4.t[-1] == pytest.approx(0.4, rel=1e-12)
+        assert relative_error(exact.y[-1], exact_ref) < 1e-10
+        errors.append(relative_error(rk4.y[-1], exact.y[-1]))
+    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
+    assert errors[-1] < 1e-6, errors
+    for ratio in ratios:
+        assert 14.0 < ratio < 18.0, (errors, ratios)  # 2^4 = 16
+
+
+# ---------------------------------------------------------------------------------------
+# Time grid, defaults, the Simulation object
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("t_end", "dt", "n"),
+    [
+        (10.0, 1e-4, 100001),
+        (0.3, 0.1, 4),  # 0.3 / 0.1 = 2.9999999999999996 in floating point
+        (0.25, 0.1, 3),
+        (1.0, 0.3, 4),
+        (0.0, 0.01, 1),
+        (0.005, 0.01, 1),
+        (1.0, 1.0, 2),
+        (7.0, 1e-3, 7001),
+    ],
+)
+def test_time_grid(default_params: BogieParams, t_end: float, dt: float, n: int) -> None:
+    sim = br.simulate(default_params, 55.0, t_end, dt, method="analytic")
+    assert len(sim) == n and sim.t.shape == (n,) and sim.y.shape == (n, 8)
+    assert n == math.floor(t_end / dt * (1 + 1e-9)) + 1
+    np.testing.assert_array_equal(sim.t, np.arange(n, dtype=np.float64) * dt)
+    assert sim.t[-1] <= t_end * (1 + 1e-9)
+
+
+def test_ten_seconds_at_a_tenth_of_a_millisecond(default_params: BogieParams) -> None:
+    sim = br.simulate(default_params, 55.0, 10.0, 1e-4)
+    assert len(sim) == 100001
+    assert sim.t[-1] == pytest.approx(10.0, rel=1e-15)
+    assert sim.method == "rk4"
+
+
+def test_default_initial_state(default_params: BogieParams) -> None:
+    np.testing.assert_array_equal(br.DEFAULT_X0, [1e-3, 0, 0, 0, 0, 0, 0, 0])
+    assert not br.DEFAULT_X0.flags.writeable
+    for method in ("rk4", "analytic"):
+        implicit = br.simulate(default_params, 60.0, 0.5, 1e-3, method=method)
+        explicit = br.simulate(default_params, 60.0, 0.5, 1e-3, x0=br.DEFAULT_X0, method=method)
+        np.testing.assert_array_equal(implicit.y, explicit.y)
+        np.testing.assert_array_equal(implicit.y[0], br.DEFAULT_X0)
+
+
+def test_x0_is_not_modified_and_lists_are_accepted(default_params: BogieParams) -> None:
+    x0 = X0.copy()
+    sim = br.simulate(default_params, 55.0, 0.1, 1e-3, x0=x0)
+    np.testing.assert_array_equal(x0, X0)
+    from_list = br.simulate(default_params, 55.0, 0.1, 1e-3, x0=list(X0))
+    np.testing.assert_array_equal(from_list.y, sim.y)
+    ints = br.simulate(default_params, 55.0, 0.1, 1e-3, x0=[0, 0, 0, 0, 1, 0, 0, 0])
+    assert ints.y[0, 4] == 1.0 and ints.y.dtype == np.float64
+
+
+def test_zero_initial_state_stays_at_rest(default_params: BogieParams) -> None:
+    for method in ("rk4", "analytic"):
+        sim = br.simulate(default_params, 65.0, 1.0, 1e-3, x0=np.zeros(8), method=method)
+        np.testing.assert_array_equal(sim.y, 0.0)
+
+
+def test_simulation_fields(default_params: BogieParams) -> None:
+    sim = br.simulate(default_params, 55.0, 0.2, 1e-2, x0=X0, method="analytic")
+    assert sim.V == 55.0 and sim.method == "analytic" and sim.params == default_params
+    assert sim.state_names == br.STATE_NAMES and sim.state_units == br.STATE_UNITS
+    for i, name in enumerate(br.STATE_NAMES):
+        np.testing.assert_array_equal(sim[name], sim.y[:, i])
+    with pytest.raises(KeyError, match="y_x"):
+        sim["y_x"]
+    # velocities are the derivatives of the displacements
+    fine = br.simulate(default_params, 55.0, 0.2, 1e-5, x0=X0, method="analytic")
+    dy = np.gradient(fine["y_f"], fine.t)
+    np.testing.assert_allclose(dy[1:-1], fine["dy_f"][1:-1], atol=1e-6 * np.abs(fine["dy_f"]).max())
+
+
+def test_55_decays_and_65_grows(default_params: BogieParams) -> None:
+    """The paper's figures 2-3: stable below V_cr = 59.22 m/s, hunting above it."""
+    for method in ("rk4", "analytic"):
+        slow = br.simulate(default_params, 55.0, 10.0, 1e-3, method=method)
+        fast = br.simulate(default_params, 65.0, 10.0, 1e-3, method=method)
+        first, last = slice(0, 1000), slice(-1000, None)
+        y_slow, y_fast = np.abs(slow["y_f"]), np.abs(fast["y_f"])
+        assert y_slow[last].max() < 1e-2 * y_slow[first].max()
+        assert y_fast[last].max() > 1e3 * y_fast[first].max()
+        # growth rate of the envelope matches the hunting eigenvalue's real part
+        rate = math.log(y_fast[last].max() / y_fast[slice(-2000, -1000)].max())
+        assert rate == pytest.approx(br.eigenvalues(default_params, 65.0)[0].real, rel=0.05)
+
+
+# ---------------------------------------------------------------------------------------
+# Bad input
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "pattern"),
+    [
+        ({"dt": 0.0}, r"\bdt\b"),
+        ({"dt": -1e-3}, r"\bdt\b"),
+        ({"dt": math.nan}, r"\bdt\b"),
+        ({"dt": math.inf}, r"\bdt\b"),
+        ({"t_end": -1.0}, r"\bt_end\b"),
+        ({"t_end": math.nan}, r"\bt_end\b"),
+        ({"t_end": math.inf}, r"\bt_end\b"),
+        ({"V": 0.0}, r"\bV\b"),
+        ({"V": -55.0}, r"\bV\b"),
+        ({"V": math.nan}, r"\bV\b"),
+        ({"x0": np.zeros(7)}, r"\bx0\b.*\(7,\)"),
+        ({"x0": np.zeros((2, 8))}, r"\bx0\b.*\(2, 8\)"),
+        ({"x0": np.zeros((8, 1))}, r"\bx0\b"),
+        ({"x0": [math.nan, 0, 0, 0, 0, 0, 0, 0]}, r"\bx0\b"),
+        ({"x0": [0, 0, 0, 0, 0, 0, 0, math.inf]}, r"\bx0\b"),
+        ({"method": "euler"}, r"euler"),
+        ({"method": "RK4"}, r"RK4"),
+        ({"method": "Analytic"}, r"Analytic"),
+        ({"method": None}, r"method"),
+    ],
+)
+def test_bad_input_is_a_value_error(
+    default_params: BogieParams, kwargs: dict[str, object], pattern: str
+) -> None:
+    args: dict[str, object] = {"V": 55.0, "t_end": 1.0, "dt": 1e-3}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=pattern):
+        br.simulate(default_params, **args)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"V": "55"}, {"V": True}, {"t_end": None}, {"dt": "0.001"}, {"dt": [1e-3]}]
+)
+def test_wrong_types_are_type_errors(
+    default_params: BogieParams, kwargs: dict[str, object]
+) -> None:
+    args: dict[str, object] = {"V": 55.0, "t_end": 1.0, "dt": 1e-3}
+    args.update(kwargs)
+    with pytest.raises(TypeError, match=next(iter(kwargs))):
+        br.simulate(default_params, **args)  # type: ignore[arg-type]
+
+
+def test_both_methods_are_accepted(default_params: BogieParams) -> None:
+    rk4 = br.simulate(default_params, 55.0, 0.5, 1e-3, method="rk4")
+    analytic = br.simulate(default_params, 55.0, 0.5, 1e-3, method="analytic")
+    assert analytic.method == "analytic" and rk4.method == "rk4"
+    assert 0.0 < relative_error(rk4.y, analytic.y) < 1e-3  # RK4 with dt = 1 ms
+
+
+@pytest.mark.parametrize(("t_end", "dt"), [(1e6, 1e-9), (1e4, 1e-6), (2.0**24, 1.0)])
+def test_too_large_output_is_refused_quickly(
+    default_params: BogieParams, t_end: float, dt: float
+) -> None:
+    tracemalloc.start()
+    start = time.perf_counter()
+    try:
+        with pytest.raises(ValueError) as info:
+            br.simulate(default_params, 55.0, t_end, dt)
+        elapsed = time.perf_counter() - start
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    message = str(info.value)
+    n = math.floor(t_end / dt * (1 + 1e-9)) + 1
+    assert str(n) in message and "GiB" in message, message
+    assert elapsed < 0.5 and peak < 1 << 20, (elapsed, peak)
+
+
+@pytest.mark.parametrize(("t_end", "dt"), [(1e300, 1e-300), (1.0, 5e-324)])
+def test_overflowing_sample_count_is_a_value_error(
+    default_params: BogieParams, t_end: float, dt: float
+) -> None:
+    with pytest.raises(ValueError, match="samples"):
+        br.simulate(default_params, 55.0, t_end, dt)
+
+
+def strongly_unstable() -> BogieParams:
+    """k_y * 100: det K < 0, a real eigenvalue of about +12 1/s at every speed."""
+    p = BogieParams()
+    return p.replace(k_y=100.0 * p.k_y)
+
+
+@pytest.mark.parametrize("method", ["rk4", "analytic"])
+@pytest.mark.parametrize(("t_end", "dt"), [(1e4, 1.0), (1e5, 10.0)])
+def test_blow_up_raises_non_finite_error(method: str, t_end: float, dt: float) -> None:
+    p = strongly_unstable()
+    assert br.eigenvalues(p, 60.0)[0].real > 10.0
+    with pytest.raises(br.NonFiniteError, match=r"t = ") as info:
+        br.simulate(p, 60.0, t_end, dt, method=method)
+    assert isinstance(info.value, br.NumericalError) and isinstance(info.value, RuntimeError)
+
+
+def test_long_but_finite_unstable_response_is_returned() -> None:
+    """Growth that stays finite is not an error: e^(12 * 20) ~ 1e104."""
+    sim = br.simulate(strongly_unstable(), 60.0, 20.0, 1e-2, method="analytic")
+    assert np.all(np.isfinite(sim.y)) and np.abs(sim.y[-1]).max() > 1e90
