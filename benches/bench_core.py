@@ -1,6 +1,7 @@
 """Side-by-side timings of the Rust core against the pure-NumPy reference, in one run.
 
-    python benches/bench_core.py            # after `pip install .`
+    python benches/bench_core.py            # after `pip install .`; ~3 minutes
+    python benches/bench_core.py --quick    # the nonlinear task over 1 s instead of 10 s
 
 Prints, for each task, the median wall time of both implementations over several repeats
 and their ratio (reference / Rust). Machines are noisy: compare ratios within one run,
@@ -10,6 +11,7 @@ the test suite.
 
 from __future__ import annotations
 
+import argparse
 import os
 import platform
 import statistics
@@ -20,10 +22,12 @@ import numpy as np
 
 import bogie_rs as br
 from bogie_rs import reference as ref
+from bogie_rs.reference import nonlinear as ref_nonlinear
 
 
-def median_time(fn: Callable[[], object], repeats: int) -> float:
-    fn()  # warm-up
+def median_time(fn: Callable[[], object], repeats: int, warm_up: bool = True) -> float:
+    if warm_up:
+        fn()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -33,6 +37,10 @@ def median_time(fn: Callable[[], object], repeats: int) -> float:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="shorter nonlinear run")
+    args = parser.parse_args()
+    t_nl = 1.0 if args.quick else 10.0
     p = br.BogieParams()
     speeds = np.linspace(1.0, 300.0, 1000)
     x0 = br.DEFAULT_X0
@@ -55,16 +63,23 @@ def main() -> None:
             lambda: ref.simulate_rk4(p, 55.0, 10.0, 1e-4, x0),
             3,
         ),
+        (
+            f"nonlinear Kalker RK4, {t_nl:g} s at dt = 1e-4 s ({4 * int(t_nl * 4e4)} contacts)",
+            lambda: br.simulate(p, 55.0, t_nl, 1e-4, method="rk4", contact="kalker"),
+            lambda: ref_nonlinear.simulate_kalker_rk4(p, 55.0, t_nl, 1e-4, x0),
+            3,
+        ),
     ]
     print(
         f"bogie_rs {br.__version__} on {platform.machine()}, {os.cpu_count()} cores, "
         f"Python {platform.python_version()}, NumPy {np.__version__}"
     )
-    print(f"{'task':<72} {'Rust (s)':>10} {'NumPy (s)':>10} {'ratio':>8}")
+    print(f"{'task':<76} {'Rust (s)':>10} {'NumPy (s)':>10} {'ratio':>8}")
     for name, fast, slow, repeats in tasks:
         tf = median_time(fast, repeats)
-        ts = median_time(slow, max(1, repeats // 2))
-        print(f"{name:<72} {tf:10.5f} {ts:10.5f} {ts / tf:8.1f}")
+        slow_repeats = 1 if "nonlinear" in name else max(1, repeats // 2)
+        ts = median_time(slow, slow_repeats, warm_up="nonlinear" not in name)
+        print(f"{name:<76} {tf:10.5f} {ts:10.5f} {ts / tf:8.1f}")
 
 
 if __name__ == "__main__":

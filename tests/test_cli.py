@@ -134,3 +134,20 @@ def test_installed_entry_point_runs() -> None:
     )
     assert res.returncode == 0, res.stderr
     assert json.loads(res.stdout)["critical_speed_m_s"] == pytest.approx(59.2234, abs=1e-4)
+
+
+def test_kalker_contact_option(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "critical-speed", "--contact", "kalker", "--json")
+    assert code == 0
+    data = json.loads(out)
+    p = br.BogieParams()
+    assert data["critical_speed_m_s"] == br.critical_speed(p, contact="kalker")
+    assert data["contact"] == "kalker" and data["hertz"] == "exact"
+    code, out, _ = run(capsys, "critical-speed", "--contact", "kalker", "--hertz", "shabana")
+    assert "shabana Hertz" in out
+    vcr = br.critical_speed(p, contact="kalker", hertz="shabana")
+    assert f"V_cr = {vcr:.4f} m/s" in out
+    code, out, _ = run(capsys, "eigen", "--speeds", "60", "--contact", "kalker", "--json")
+    lam = br.eigenvalues(p, 60.0, contact="kalker")
+    ev = json.loads(out)["speeds"][0]["eigenvalues"]
+    assert [e["real_1_s"] for e in ev] == pytest.approx(lam.real.tolist())

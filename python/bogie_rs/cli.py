@@ -74,9 +74,10 @@ def _json_float(x: float) -> float | None:
 def _cmd_critical_speed(args: argparse.Namespace) -> int:
     p = _params(args)
     v_max = args.v_max
-    intervals = stability_intervals(p, v_max)
-    points = hopf_points(p, v_max)
-    mode = critical_mode(p, v_max)
+    law = {"contact": args.contact, "hertz": args.hertz}
+    intervals = stability_intervals(p, v_max, **law)
+    points = hopf_points(p, v_max, **law)
+    mode = critical_mode(p, v_max, **law)
     vcr = intervals[0][0] if intervals else math.inf
     if args.json:
         out: dict[str, Any] = {
@@ -85,6 +86,8 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
             "stable_up_to_v_max": not intervals,
             "unstable_from_zero": bool(intervals) and intervals[0][0] == 0.0,
             "v_max_m_s": v_max,
+            "contact": args.contact,
+            "hertz": args.hertz if args.contact == "kalker" else None,
             "hunting_frequency_hz": mode.frequency if mode else None,
             "critical_eigenvalue": [mode.eigenvalue.real, mode.eigenvalue.imag] if mode else None,
             "leading_wheelset": mode.lead if mode else None,
@@ -103,7 +106,10 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
         }
         print(json.dumps(out, indent=2))
         return 0
-    print(f"bogie_rs {__version__}: linear 4-DOF bogie (Sen 2021), simplified contact")
+    law_text = "simplified contact (eq 6)"
+    if args.contact == "kalker":
+        law_text = f"Kalker contact linearised at the centred position ({args.hertz} Hertz)"
+    print(f"bogie_rs {__version__}: linear 4-DOF bogie (Sen 2021), {law_text}")
     print(
         f"parameters: {args.params or 'built-in default set'}"
         + (f", with {' '.join(args.set)}" if args.set else "")
@@ -138,7 +144,7 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
 def _cmd_eigen(args: argparse.Namespace) -> int:
     p = _params(args)
     speeds = _parse_speeds(args.speeds)
-    lam = eigenvalues(p, speeds)
+    lam = eigenvalues(p, speeds, contact=args.contact, hertz=args.hertz)
     freq, zeta = modal_properties(lam)
     if args.json:
         rows = []
@@ -192,6 +198,18 @@ def build_parser() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument(
         "--params", metavar="FILE", help="TOML parameter file (default: built-in set)"
+    )
+    common.add_argument(
+        "--contact",
+        choices=("simplified", "kalker"),
+        default="simplified",
+        help="creep law: eq 6 (default) or Kalker's theory linearised at the centred position",
+    )
+    common.add_argument(
+        "--hertz",
+        choices=("exact", "shabana"),
+        default="exact",
+        help="Hertz coefficients for --contact kalker: exact (default) or the paper's fit",
     )
     common.add_argument(
         "--set",

@@ -1,0 +1,38 @@
+//! Rough timing of the pieces of the exact critical-speed computation (not a benchmark:
+//! see benches/ for the measured, side-by-side figures).
+use bogie_rs::eigen::critical::{hopf_candidates, stability_analysis};
+use bogie_rs::eigen::eigenvalues8;
+use bogie_rs::model::simplified_state_matrices;
+use bogie_rs::params::BogieParams;
+use std::time::Instant;
+
+fn main() {
+    let p = BogieParams::default();
+    let sm = simplified_state_matrices(&p);
+    let n = 2000;
+    let t = Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(eigenvalues8(&sm.at(std::hint::black_box(60.0))).unwrap());
+    }
+    println!(
+        "8x8 eigenvalues: {:.2} us",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
+    let t = Instant::now();
+    let mut nc = 0;
+    for _ in 0..n {
+        nc = std::hint::black_box(hopf_candidates(&sm, 300.0).unwrap()).len();
+    }
+    println!(
+        "candidates (28x28): {:.2} us ({nc} candidates)",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
+    let t = Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(stability_analysis(&sm, 300.0).unwrap());
+    }
+    println!(
+        "full analysis: {:.2} us",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
+}
