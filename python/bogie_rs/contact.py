@@ -108,6 +108,8 @@ def contact_patch(
     if not 0.0 <= nu < 0.5:
         raise ValueError(f"nu = {nu!r} is invalid: it must be in [0, 0.5)")
     yaw = _checks.real("yaw", yaw, "rad")
+    if not abs(yaw) < np.pi / 4:
+        raise ValueError(f"yaw = {yaw!r} is invalid: it must satisfy |yaw| < pi/4 rad")
     hertz = _checks.choice("hertz", hertz, _checks.HERTZ)
     d = _core.contact_patch(Q, wheel_radius, rail_head_radius, E, nu, yaw, hertz)
     return ContactPatch(**d)
@@ -142,10 +144,14 @@ def kalker_coefficients(a_over_b: float | np.ndarray, nu: float) -> tuple:
     if np.ndim(a_over_b) == 0:
         g = _checks.positive("a_over_b", a_over_b, "-")
         return _core.kalker_coefficients(g, nu)
+    if np.iscomplexobj(a_over_b):
+        raise TypeError("a_over_b must be real, got a complex array")
     g = np.asarray(a_over_b, dtype=np.float64)
     if not np.all(np.isfinite(g) & (g > 0)):
         raise ValueError("a_over_b must be finite and > 0 everywhere")
-    out = np.array([_core.kalker_coefficients(float(x), nu) for x in g.ravel()])
+    out = np.array(
+        [_core.kalker_coefficients(float(x), nu) for x in g.ravel()], dtype=np.float64
+    ).reshape(-1, 3)
     return tuple(out[:, i].reshape(g.shape) for i in range(3))
 
 

@@ -47,15 +47,18 @@ impl HertzMethod {
     }
 }
 
-/// The curvature ratio `B/A` for the angle `theta = acos((B-A)/(A+B))` (radians).
+/// The curvature ratio `B/A` for the angle `theta = acos((B-A)/(A+B))` (radians):
+/// `(1 + cos theta) / (1 - cos theta) = cot^2(theta / 2)`, the second form free of the
+/// cancellation of `1 - cos theta` at small angles.
 pub fn ratio_from_theta(theta: f64) -> f64 {
-    let c = theta.cos();
-    (1.0 + c) / (1.0 - c)
+    let t = (0.5 * theta).tan();
+    1.0 / (t * t)
 }
 
-/// The angle `theta = acos((B-A)/(A+B))` (radians) for the curvature ratio `B/A >= 1`.
+/// The angle `theta = acos((B-A)/(A+B))` (radians) for the curvature ratio `B/A >= 1`,
+/// as `2 atan(sqrt(A/B))` (accurate at small angles, where `acos` near 1 is not).
 pub fn theta_from_ratio(ratio: f64) -> f64 {
-    ((ratio - 1.0) / (ratio + 1.0)).acos()
+    2.0 * (1.0 / ratio.sqrt()).atan()
 }
 
 fn check_ratio(ratio: f64) -> Result<()> {

@@ -22,7 +22,7 @@ use num_complex::Complex64;
 
 use crate::eigen::{eigenvalues, eigenvalues8};
 use crate::error::{BogieError, Result};
-use crate::model::{Mat8, StateMatrices};
+use crate::model::{Mat4, Mat8, StateMatrices};
 use crate::roots::brent;
 
 /// A speed where a complex pair of eigenvalues crosses the imaginary axis.
@@ -119,11 +119,127 @@ const SHIFT_FRACTIONS: [f64; 6] = [
     0.9,
 ];
 
-/// The candidate Hopf speeds in `(0, v_max]`: the real roots of `det L(A(V)) = 0`.
+/// The 16 x 16 Hopf pencil of the second-order structure: `(F0 + u F1) z = 0`, `u = 1/V`.
+///
+/// With `A = [[0, I], [-K, -C(u)]]` (`K = M^-1 K`, `C = M^-1 (C0 + u C1)`), a matrix
+/// `X = [[P, R], [-R^T, S]]` in the kernel of the bialternate operator `X -> A X + X A^T`
+/// (restricted to antisymmetric X) has `R` symmetric, `S = P K^T + R C^T`, and, eliminating
+/// `P` through `K` (invertible), satisfies
+///
+/// - `K S - S K^T - K R C^T - C R K^T = 0` (symmetric: 10 equations),
+/// - `R K^T - K R - C S - S C^T = 0` (antisymmetric: 6 equations),
+///
+/// in the 16 unknowns of `R` (symmetric) and `S` (antisymmetric). Both are affine in `u`,
+/// so `det(F0 + u F1)` has degree <= 16: the 28 x 28 bialternate pencil's six roots at
+/// `V = 0` and the rest of its structure are removed, and its real roots are the same.
+/// Returns `None` when `K` is (numerically) singular; the caller then uses the 28 x 28 form.
+pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
+    let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
+    let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
+    let lu = k.lu();
+    let piv = lu.u().diagonal().map(f64::abs);
+    if !(piv.min() > 1e-10 * piv.max()) {
+        return None;
+    }
+    let sym: Vec<(usize, usize)> = (0..4).flat_map(|i| (i..4).map(move |j| (i, j))).collect();
+    let anti: Vec<(usize, usize)> = (0..4)
+        .flat_map(|i| (i + 1..4).map(move |j| (i, j)))
+        .collect();
+    let basis = |col: usize| -> (Mat4, Mat4) {
+        let mut r = Mat4::zeros();
+        let mut s = Mat4::zeros();
+        if col < 10 {
+            let (i, j) = sym[col];
+            r[(i, j)] = 1.0;
+            r[(j, i)] = 1.0;
+        } else {
+            let (i, j) = anti[col - 10];
+            s[(i, j)] = 1.0;
+            s[(j, i)] = -1.0;
+        }
+        (r, s)
+    };
+    let pack = |sym_part: &Mat4, anti_part: &Mat4, out: &mut DMatrix<f64>, col: usize| {
+        for (row, &(i, j)) in sym.iter().enumerate() {
+            out[(row, col)] = sym_part[(i, j)];
+        }
+        for (row, &(i, j)) in anti.iter().enumerate() {
+            out[(10 + row, col)] = anti_part[(i, j)];
+        }
+    };
+    let mut f0 = DMatrix::zeros(16, 16);
+    let mut f1 = DMatrix::zeros(16, 16);
+    let kt = k.transpose();
+    for col in 0..16 {
+        let (r, s) = basis(col);
+        // Terms without C, then the terms linear in C (for C0 into F0, for C1 into F1).
+        let sym_const = k * s - s * kt;
+        let anti_const = r * kt - k * r;
+        let sym_lin = |c: &Mat4| -(k * r * c.transpose()) - c * r * kt;
+        let anti_lin = |c: &Mat4| -(c * s) - s * c.transpose();
+        pack(
+            &(sym_const + sym_lin(&c0)),
+            &(anti_const + anti_lin(&c0)),
+            &mut f0,
+            col,
+        );
+        pack(&sym_lin(&c1), &anti_lin(&c1), &mut f1, col);
+    }
+    Some((f0, f1))
+}
+
+/// Real roots in `(0, v_max]` of the 16 x 16 pencil, or `None` if it cannot be used.
+fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>> {
+    let Some((f0, f1)) = reduced_hopf_pencil(sm) else {
+        return Ok(None);
+    };
+    for frac in SHIFT_FRACTIONS {
+        let v0 = frac * v_max;
+        let u0 = 1.0 / v0;
+        let b = &f0 + &f1 * u0;
+        let lu = b.lu();
+        let piv = lu.u().diagonal().map(f64::abs);
+        if !(piv.min() > 1e-12 * piv.max()) {
+            continue;
+        }
+        let Some(n) = lu.solve(&f1) else { continue };
+        let mus = eigenvalues(&n)?;
+        let mut out = Vec::new();
+        for mu in mus {
+            // u = u0 - 1/mu, V = 1/u = mu / (u0 mu - 1); mu = 1/u0 is V = inf (undamped).
+            let den = Complex64::new(u0, 0.0) * mu - 1.0;
+            if den.norm() <= 1e-14 {
+                continue;
+            }
+            let v = mu / den;
+            let real = v.im.abs() <= 1e-6 * v0.max(v.re.abs());
+            if real && v.re > 0.0 && v.re <= v_max * (1.0 + 1e-9) {
+                out.push(v.re.min(v_max));
+            }
+        }
+        out.sort_by(f64::total_cmp);
+        out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+        return Ok(Some(out));
+    }
+    Ok(None)
+}
+
+/// The candidate Hopf speeds in `(0, v_max]`: the real roots of `det L(A(V)) = 0`, from
+/// the 16 x 16 reduced pencil ([`reduced_hopf_pencil`]) when `K` is invertible, else from
+/// the 28 x 28 bialternate pencil ([`bialternate_candidates`]).
 ///
 /// A superset: neutral saddles, pairs off the axis and near-double (tangential) roots are
 /// included; [`stability_analysis`] sorts them out.
 pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
+    match reduced_candidates(sm, v_max)? {
+        Some(c) => Ok(c),
+        None => bialternate_candidates(sm, v_max),
+    }
+}
+
+/// [`hopf_candidates`] from the full 28 x 28 bialternate pencil.
+pub fn bialternate_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
     let l0 = bialternate_sum(&to_dmatrix(&sm.a0));
     let l1 = bialternate_sum(&to_dmatrix(&sm.a1));
     let scale = l0.amax().max(l1.amax() / v_max).max(f64::MIN_POSITIVE);
@@ -416,6 +532,39 @@ mod tests {
                 sa.intervals
             );
         }
+    }
+
+    #[test]
+    fn reduced_pencil_has_the_bialternate_roots() {
+        let mut state = 2468_u64;
+        let mut unif = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let base = BogieParams::default();
+        let mut compared = 0;
+        for _ in 0..300 {
+            let mut a = base.to_array();
+            for x in a.iter_mut().take(19) {
+                *x *= 4f64.powf(2.0 * unif() - 1.0);
+            }
+            let sm = simplified_state_matrices(&BogieParams::from_array(&a));
+            let full = bialternate_candidates(&sm, 300.0).unwrap();
+            let Some(reduced) = reduced_candidates(&sm, 300.0).unwrap() else {
+                continue;
+            };
+            let keep =
+                |v: &Vec<f64>| -> Vec<f64> { v.iter().copied().filter(|&x| x > 1e-3).collect() };
+            let (f, r) = (keep(&full), keep(&reduced));
+            assert_eq!(f.len(), r.len(), "{f:?} vs {r:?}");
+            for (x, y) in f.iter().zip(&r) {
+                assert!((x - y).abs() <= 1e-8 * x, "{x} vs {y}");
+            }
+            compared += 1;
+        }
+        assert!(compared > 250);
     }
 
     #[test]
