@@ -119,6 +119,11 @@ const SHIFT_FRACTIONS: [f64; 6] = [
     0.9,
 ];
 
+/// Whether LU pivots span less than `1 / rel` (false for NaN): the matrix is regular enough.
+fn pivots_regular(min: f64, max: f64, rel: f64) -> bool {
+    min.partial_cmp(&(rel * max)) == Some(std::cmp::Ordering::Greater)
+}
+
 /// The 16 x 16 Hopf pencil of the second-order structure: `(F0 + u F1) z = 0`, `u = 1/V`.
 ///
 /// With `A = [[0, I], [-K, -C(u)]]` (`K = M^-1 K`, `C = M^-1 (C0 + u C1)`), a matrix
@@ -139,7 +144,7 @@ pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<(DMatrix<f64>, DMatrix<
     let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
     let lu = k.lu();
     let piv = lu.u().diagonal().map(f64::abs);
-    if !(piv.min() > 1e-10 * piv.max()) {
+    if !pivots_regular(piv.min(), piv.max(), 1e-10) {
         return None;
     }
     let sym: Vec<(usize, usize)> = (0..4).flat_map(|i| (i..4).map(move |j| (i, j))).collect();
@@ -200,7 +205,7 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
         let b = &f0 + &f1 * u0;
         let lu = b.lu();
         let piv = lu.u().diagonal().map(f64::abs);
-        if !(piv.min() > 1e-12 * piv.max()) {
+        if !pivots_regular(piv.min(), piv.max(), 1e-12) {
             continue;
         }
         let Some(n) = lu.solve(&f1) else { continue };
