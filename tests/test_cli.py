@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import bogie_rs as br
@@ -151,3 +152,45 @@ def test_kalker_contact_option(capsys: pytest.CaptureFixture[str]) -> None:
     lam = br.eigenvalues(p, 60.0, contact="kalker")
     ev = json.loads(out)["speeds"][0]["eigenvalues"]
     assert [e["real_1_s"] for e in ev] == pytest.approx(lam.real.tolist())
+
+
+def test_map_command_writes_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out_file = tmp_path / "map.npz"
+    code, out, _ = run(
+        capsys, "map", "--x", "k_x:1e5:1e7:4:log", "--y", "k_y:2e5:4e6:3", "--out", str(out_file)
+    )
+    assert code == 0, out
+    assert "12 points" in out and "written to" in out
+    data = np.load(out_file)
+    m = br.stability_map(
+        br.BogieParams(), "k_x", np.geomspace(1e5, 1e7, 4), "k_y", np.linspace(2e5, 4e6, 3)
+    )
+    assert np.array_equal(data["vcr"], m.vcr)
+    code, out, _ = run(
+        capsys,
+        "map",
+        "--x",
+        "k_x:1e5:1e7:4:log",
+        "--y",
+        "k_y:1e5:1e7:2:log",
+        "--out",
+        str(tmp_path / "m.csv"),
+    )
+    rows = np.loadtxt(tmp_path / "m.csv", delimiter=",", skiprows=1)
+    assert rows.shape == (8, 3)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["map", "--x", "k_x:1e5:1e7", "--y", "k_y:1e5:1e7:3"],
+        ["map", "--x", "k_x:-1:1e7:3:log", "--y", "k_y:1e5:1e7:3"],
+        ["map", "--x", "kx:1e5:1e7:3", "--y", "k_y:1e5:1e7:3"],
+        ["map", "--x", "k_x:1e5:1e7:3", "--y", "k_x:1e5:1e7:3"],
+        ["map", "--x", "k_x:1e5:1e7:3", "--y", "k_y:1e5:1e7:3", "--out", "m.txt"],
+    ],
+)
+def test_map_command_bad_input(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and "error" in err
+    assert out == ""

@@ -28,6 +28,7 @@ from .contact import (
     mu_from_contact,
 )
 from .errors import ConvergenceError, InternalError, NonFiniteError, NumericalError
+from .maps import StabilityMap, critical_speed_grid, critical_speeds, stability_map
 from .model import (
     STATE_NAMES,
     STATE_UNITS,
@@ -65,12 +66,15 @@ __all__ = [
     "NumericalError",
     "ParameterInfo",
     "Simulation",
+    "StabilityMap",
     "SystemMatrices",
     "__version__",
     "compare_models",
     "contact_patch",
     "critical_mode",
     "critical_speed",
+    "critical_speed_grid",
+    "critical_speeds",
     "eigenvalues",
     "hertz_coefficients",
     "hopf_points",
@@ -80,6 +84,7 @@ __all__ = [
     "mu_from_contact",
     "simulate",
     "stability_intervals",
+    "stability_map",
     "state_matrix",
     "system_matrices",
 ]

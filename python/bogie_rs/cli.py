@@ -21,6 +21,7 @@ import numpy as np
 
 from . import __version__
 from .errors import NumericalError
+from .maps import stability_map
 from .model import eigenvalues, modal_properties
 from .params import PARAMETERS, BogieParams
 from .stability import DEFAULT_V_MAX, critical_mode, hopf_points, stability_intervals
@@ -179,6 +180,59 @@ def _cmd_eigen(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_axis(text: str, flag: str) -> tuple[str, np.ndarray]:
+    """``NAME:START:STOP:COUNT[:log|lin]`` -> (name, values)."""
+    parts = text.split(":")
+    usage = f"{flag} {text!r}: expected NAME:START:STOP:COUNT[:log], e.g. k_x:1e5:1e7:200:log"
+    if len(parts) not in (4, 5):
+        raise ValueError(usage)
+    name = parts[0]
+    try:
+        start, stop, count = float(parts[1]), float(parts[2]), int(parts[3])
+    except ValueError:
+        raise ValueError(usage) from None
+    scale = parts[4] if len(parts) == 5 else "lin"
+    if count < 1 or scale not in ("log", "lin"):
+        raise ValueError(usage)
+    if scale == "log":
+        if start <= 0 or stop <= 0:
+            raise ValueError(f"{flag} {text!r}: a log axis needs START and STOP > 0")
+        return name, np.geomspace(start, stop, count)
+    return name, np.linspace(start, stop, count)
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    import time
+
+    p = _params(args)
+    x_name, x = _parse_axis(args.x, "--x")
+    y_name, y = _parse_axis(args.y, "--y")
+    if args.out and not args.out.endswith((".csv", ".npz")):
+        raise ValueError(f"--out {args.out!r}: the file name must end in .csv or .npz")
+    t0 = time.perf_counter()
+    m = stability_map(
+        p, x_name, x, y_name, y, v_max=args.v_max, contact=args.contact, hertz=args.hertz
+    )
+    elapsed = time.perf_counter() - t0
+    if args.out:
+        m.save(args.out)
+    finite = m.vcr[np.isfinite(m.vcr) & (m.vcr > 0)]
+    print(
+        f"stability map: {x_name} ({len(x)} values, {x[0]:g} .. {x[-1]:g}) x "
+        f"{y_name} ({len(y)} values, {y[0]:g} .. {y[-1]:g}), {m.vcr.size} points in "
+        f"{elapsed:.3f} s"
+    )
+    if finite.size:
+        print(f"V_cr from {finite.min():.4f} to {finite.max():.4f} m/s")
+    print(
+        f"stable up to v_max = {args.v_max:g} m/s at {int(np.isinf(m.vcr).sum())} points; "
+        f"unstable from zero at {int((m.vcr == 0).sum())} points"
+    )
+    if args.out:
+        print(f"written to {args.out}")
+    return 0
+
+
 def _cmd_params(args: argparse.Namespace) -> int:
     p = _params(args)
     source = args.params or "the built-in default set"
@@ -257,6 +311,30 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ei.add_argument("--json", action="store_true", help="print JSON instead of text")
     ei.set_defaults(func=_cmd_eigen)
+
+    mp = sub.add_parser(
+        "map",
+        parents=[common],
+        help="stability map: critical speed over a grid of two parameters",
+        description="Exact critical speed at every point of a grid of two parameters "
+        "(the paper's figures 5-10), in parallel.",
+    )
+    mp.add_argument(
+        "--x",
+        required=True,
+        metavar="AXIS",
+        help="NAME:START:STOP:COUNT[:log], e.g. k_x:1e5:1e7:200:log",
+    )
+    mp.add_argument("--y", required=True, metavar="AXIS", help="second axis, same form")
+    mp.add_argument(
+        "--v-max",
+        type=float,
+        default=DEFAULT_V_MAX,
+        metavar="V",
+        help="upper end of the speed range, m/s (default %(default)s)",
+    )
+    mp.add_argument("--out", metavar="FILE", help="write the map to FILE (.csv or .npz)")
+    mp.set_defaults(func=_cmd_map)
 
     pa = sub.add_parser(
         "params",

@@ -157,8 +157,9 @@ def critical_speed(
     >>> round(critical_speed(BogieParams()), 2)
     59.22
     """
-    intervals = stability_intervals(p, v_max, contact=contact, hertz=hertz)
-    return intervals[0][0] if intervals else math.inf
+    p = _checks.params(p)
+    contact, hertz = _checks.contact_law(contact, hertz)
+    return float(_core.critical_speed(p.to_array(), _check_v_max(v_max), contact, hertz))
 
 
 Lead = Literal["front", "rear", "both"]

@@ -1,14 +1,20 @@
-//! Parallel sweeps over speed.
+//! Parallel sweeps: eigenvalues over speed, critical speeds over parameter sets and grids.
 //!
 //! Each item is computed independently of the others and collected in input order, so
-//! results are bitwise identical for any number of rayon threads.
+//! results are bitwise identical for any number of rayon threads. Grids are never
+//! materialised: the parameter set of a grid point is built from its flat index when it is
+//! computed, so memory is the output alone (8 bytes a point) and a caller can work through
+//! a large grid in chunks of flat indices.
 
 use num_complex::Complex64;
 use rayon::prelude::*;
 
+use crate::eigen::critical::critical_speed;
 use crate::eigen::eigenvalues8;
 use crate::error::{BogieError, Result};
 use crate::model::StateMatrices;
+use crate::nonlinear::{state_matrices_for, ContactLaw};
+use crate::params::{BogieParams, N_PARAMS, PARAMS};
 
 /// Checks that a speed is finite and > 0 (m/s).
 pub fn check_speed(name: &str, v: f64) -> Result<()> {
@@ -29,6 +35,124 @@ pub fn eigenvalues_over_speed(sm: &StateMatrices, speeds: &[f64]) -> Result<Vec<
         .par_iter()
         .map(|&v| eigenvalues8(&sm.at(v)))
         .collect()
+}
+
+/// The critical speed of one parameter set (m/s; 0 or infinity at the ends), with the
+/// parameter set named in the error if the computation fails.
+pub fn critical_speed_of(p: &BogieParams, v_max: f64, law: ContactLaw) -> Result<f64> {
+    let sm = state_matrices_for(p, law)?;
+    critical_speed(&sm, v_max).map_err(|e| annotate(e, p))
+}
+
+fn annotate(e: BogieError, p: &BogieParams) -> BogieError {
+    let set: Vec<String> = PARAMS
+        .iter()
+        .zip(p.to_array())
+        .map(|(s, v)| format!("{}={v:?}", s.name))
+        .collect();
+    match e {
+        BogieError::NoConvergence {
+            what,
+            max_iterations,
+        } => BogieError::NoConvergence {
+            what: format!("{what} (parameter set: {})", set.join(", ")),
+            max_iterations,
+        },
+        BogieError::NonFinite { what } => BogieError::NonFinite {
+            what: format!("{what} (parameter set: {})", set.join(", ")),
+        },
+        other => other,
+    }
+}
+
+/// Critical speeds of many parameter sets (validated first), in parallel, in input order.
+pub fn critical_speeds(sets: &[BogieParams], v_max: f64, law: ContactLaw) -> Result<Vec<f64>> {
+    for p in sets {
+        p.validate()?;
+    }
+    sets.par_iter()
+        .map(|p| critical_speed_of(p, v_max, law))
+        .collect()
+}
+
+/// A grid of parameter sets: a base set and axes `(parameter index, values)`; flat index
+/// `i` enumerates the points in row-major order (the last axis fastest).
+#[derive(Debug, Clone)]
+pub struct ParamGrid {
+    base: BogieParams,
+    axes: Vec<(usize, Vec<f64>)>,
+}
+
+impl ParamGrid {
+    /// A grid; every axis value is validated against its parameter's constraint (the
+    /// constraints are per parameter, so this validates every point).
+    pub fn new(base: BogieParams, axes: Vec<(usize, Vec<f64>)>) -> Result<Self> {
+        base.validate()?;
+        for (axis, (index, values)) in axes.iter().enumerate() {
+            if *index >= N_PARAMS {
+                return Err(BogieError::argument(
+                    "axis",
+                    index,
+                    &format!("a parameter index < {N_PARAMS}"),
+                ));
+            }
+            if axes[..axis].iter().any(|(i, _)| i == index) {
+                return Err(BogieError::argument(
+                    "axes",
+                    format!("parameter {} twice", PARAMS[*index].name),
+                    "distinct parameters",
+                ));
+            }
+            for &v in values {
+                let mut a = base.to_array();
+                a[*index] = v;
+                BogieParams::from_array(&a).validate()?;
+            }
+        }
+        Ok(ParamGrid { base, axes })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|(_, v)| v.len()).product()
+    }
+
+    /// Whether the grid has no point.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parameter set at flat index `i`.
+    pub fn point(&self, mut i: usize) -> BogieParams {
+        let mut a = self.base.to_array();
+        for (index, values) in self.axes.iter().rev() {
+            let n = values.len();
+            a[*index] = values[i % n];
+            i /= n;
+        }
+        BogieParams::from_array(&a)
+    }
+
+    /// Critical speeds at the flat indices `start..stop`, in parallel, in order.
+    pub fn critical_speeds(
+        &self,
+        start: usize,
+        stop: usize,
+        v_max: f64,
+        law: ContactLaw,
+    ) -> Result<Vec<f64>> {
+        if start > stop || stop > self.len() {
+            return Err(BogieError::argument(
+                "range",
+                format!("{start}..{stop}"),
+                &format!("within 0..{}", self.len()),
+            ));
+        }
+        (start..stop)
+            .into_par_iter()
+            .map(|i| critical_speed_of(&self.point(i), v_max, law))
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -53,5 +177,37 @@ mod tests {
         }
         assert!(eigenvalues_over_speed(&sm, &[1.0, -1.0]).is_err());
         assert!(eigenvalues_over_speed(&sm, &[f64::NAN]).is_err());
+    }
+
+    #[test]
+    fn grid_points_and_speeds_match_pointwise_calls() {
+        let base = BogieParams::default();
+        let kx: Vec<f64> = (0..7).map(|i| 1e5 * 2f64.powi(i)).collect();
+        let ky: Vec<f64> = (0..5).map(|i| 2e5 * 3f64.powi(i)).collect();
+        let grid = ParamGrid::new(base, vec![(4, kx.clone()), (5, ky.clone())]).unwrap();
+        assert_eq!(grid.len(), 35);
+        let p = grid.point(2 * 5 + 3);
+        assert_eq!((p.k_x, p.k_y), (kx[2], ky[3]));
+        let law = ContactLaw::Simplified;
+        let all = grid.critical_speeds(0, 35, 300.0, law).unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let serial = one.install(|| grid.critical_speeds(0, 35, 300.0, law).unwrap());
+        assert_eq!(all, serial);
+        let chunked: Vec<f64> = [0..10, 10..11, 11..35]
+            .into_iter()
+            .flat_map(|r| grid.critical_speeds(r.start, r.end, 300.0, law).unwrap())
+            .collect();
+        assert_eq!(all, chunked);
+        for i in [0, 17, 34] {
+            let sm = crate::model::simplified_state_matrices(&grid.point(i));
+            let full = crate::eigen::critical::stability_analysis(&sm, 300.0).unwrap();
+            assert_eq!(all[i].to_bits(), full.critical_speed().to_bits());
+        }
+        assert!(ParamGrid::new(base, vec![(4, vec![-1.0])]).is_err());
+        assert!(ParamGrid::new(base, vec![(4, vec![1.0]), (4, vec![2.0])]).is_err());
+        assert!(grid.critical_speeds(30, 36, 300.0, law).is_err());
     }
 }

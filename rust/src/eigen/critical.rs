@@ -351,94 +351,93 @@ fn is_unstable(sm: &StateMatrices, v: f64) -> Result<bool> {
 /// stability found just above the floor stands for all of `(0, floor)`.
 pub const LOW_SPEED_FLOOR: f64 = 1e-6;
 
+/// The candidates of one parameter set and one sample speed per segment between them.
+///
+/// Segments: `(0, c_0), (c_0, c_1), ..., (c_last, v_max]`; segment 0 is sampled between
+/// the low-speed floor and `c_0`, the others at their midpoints. Stability is constant on
+/// each segment; [`Scan::boundary`] polishes a candidate within its two neighbouring
+/// samples. The full analysis and the first-crossing search share these steps, so they
+/// give bitwise the same speeds.
+struct Scan<'a> {
+    sm: &'a StateMatrices,
+    v_max: f64,
+    candidates: Vec<f64>,
+    samples: Vec<f64>,
+}
+
+impl<'a> Scan<'a> {
+    fn new(sm: &'a StateMatrices, v_max: f64) -> Result<Self> {
+        if !(v_max.is_finite() && v_max > 0.0) {
+            return Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"));
+        }
+        let floor = LOW_SPEED_FLOOR * v_max;
+        let mut candidates = hopf_candidates(sm, v_max)?;
+        candidates.retain(|&v| v >= floor && v < v_max);
+        let n = candidates.len();
+        let samples = (0..=n)
+            .map(|k| {
+                let left = if k == 0 { floor } else { candidates[k - 1] };
+                let right = if k == n { v_max } else { candidates[k] };
+                0.5 * (left + right)
+            })
+            .collect();
+        Ok(Scan {
+            sm,
+            v_max,
+            candidates,
+            samples,
+        })
+    }
+
+    fn segment_unstable(&self, k: usize) -> Result<bool> {
+        is_unstable(self.sm, self.samples[k])
+    }
+
+    /// Candidate `i` polished: its Hopf point if it is one, and the speed to use as a
+    /// stability boundary (the Hopf speed, else the sign change of the spectral abscissa
+    /// between the neighbouring samples, else the raw candidate).
+    fn boundary(&self, i: usize) -> Result<(f64, Option<HopfPoint>)> {
+        let (lo, hi) = (self.samples[i], self.samples[i + 1]);
+        if let Some(h) = polish_hopf(self.sm, self.candidates[i], lo, hi)? {
+            return Ok((h.speed, Some(h)));
+        }
+        let g = |v: f64| max_real_part(self.sm, v);
+        let (gl, gr) = (g(lo)?, g(hi)?);
+        if (gl <= 0.0) == (gr <= 0.0) {
+            return Ok((self.candidates[i], None));
+        }
+        Ok((brent(g, lo, hi, gl, gr, 0.0)?, None))
+    }
+}
+
 /// Hopf points, unstable intervals and thus the critical speed on `(0, v_max]`.
 ///
-/// Exact in the sense that no speed grid is involved: every real root of the bialternate
-/// pencil is examined, and speeds are polished to rounding. Crossings below
+/// Exact in the sense that no speed grid is involved: every real root of the Hopf pencil
+/// is examined, and speeds are polished to rounding. Crossings below
 /// `LOW_SPEED_FLOOR * v_max` are not resolved (see [`LOW_SPEED_FLOOR`]).
 pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAnalysis> {
-    if !(v_max.is_finite() && v_max > 0.0) {
-        return Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"));
-    }
-    let floor = LOW_SPEED_FLOOR * v_max;
-    let mut candidates = hopf_candidates(sm, v_max)?;
-    candidates.retain(|&v| v >= floor);
-    // Search windows: halfway to the neighbouring candidates.
-    let mut hopf_points = Vec::new();
-    let mut boundaries = Vec::with_capacity(candidates.len());
-    for (i, &v) in candidates.iter().enumerate() {
-        let lo = if i == 0 {
-            0.5 * v
-        } else {
-            0.5 * (v + candidates[i - 1])
-        };
-        let hi = if i + 1 == candidates.len() {
-            v + 0.5 * (v_max - v).max(1e-3 * v)
-        } else {
-            0.5 * (v + candidates[i + 1])
-        };
-        match polish_hopf(sm, v, lo, hi)? {
-            Some(hp) => {
-                boundaries.push(hp.speed);
-                if hp.speed <= v_max {
-                    hopf_points.push(hp);
-                }
-            }
-            None => boundaries.push(v),
-        }
-    }
-    boundaries.retain(|&b| b < v_max && b >= floor);
-    hopf_points.retain(|h| h.speed >= floor);
-    // Segments (0, b0), (b0, b1), ..., (b_last, v_max]; one sample each.
-    let mut edges = Vec::with_capacity(boundaries.len() + 2);
-    edges.push(0.0);
-    edges.extend_from_slice(&boundaries);
-    edges.push(v_max);
-    let n_seg = edges.len() - 1;
-    let samples: Vec<f64> = (0..n_seg)
-        .map(|k| {
-            if k == 0 {
-                // (0, b0) is judged between the floor and b0 (b0 >= floor).
-                0.5 * (floor + edges[1])
-            } else if k + 1 == n_seg && edges[k] < v_max {
-                0.5 * (edges[k] + v_max)
-            } else {
-                0.5 * (edges[k] + edges[k + 1])
-            }
-        })
-        .collect();
-    let unstable: Vec<bool> = samples
-        .iter()
-        .map(|&v| {
-            if v > 0.0 {
-                is_unstable(sm, v)
-            } else {
-                Ok(false)
-            }
-        })
+    let scan = Scan::new(sm, v_max)?;
+    let n = scan.candidates.len();
+    let unstable: Vec<bool> = (0..=n)
+        .map(|k| scan.segment_unstable(k))
         .collect::<Result<_>>()?;
-
+    let mut hopf_points = Vec::new();
     let mut intervals: Vec<(f64, f64)> = Vec::new();
-    let mut open: Option<f64> = None;
-    for k in 0..n_seg {
-        match (open, unstable[k]) {
-            (None, true) => {
-                open = Some(if k == 0 {
-                    0.0
-                } else {
-                    exact_boundary(sm, &hopf_points, edges[k], samples[k - 1], samples[k])?
-                })
-            }
+    let mut open = if unstable[0] { Some(0.0) } else { None };
+    for i in 0..n {
+        let (speed, hopf) = scan.boundary(i)?;
+        hopf_points.extend(hopf);
+        match (open, unstable[i + 1]) {
+            (None, true) => open = Some(speed),
             (Some(start), false) => {
-                let end = exact_boundary(sm, &hopf_points, edges[k], samples[k - 1], samples[k])?;
-                intervals.push((start, end));
+                intervals.push((start, speed));
                 open = None;
             }
             _ => {}
         }
     }
     if let Some(start) = open {
-        intervals.push((start, v_max));
+        intervals.push((start, scan.v_max));
     }
     Ok(StabilityAnalysis {
         v_max,
@@ -447,24 +446,19 @@ pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAna
     })
 }
 
-/// A boundary between a stable and an unstable segment: the Hopf point if one was
-/// verified there, else the sign change of the spectral abscissa between the samples.
-fn exact_boundary(
-    sm: &StateMatrices,
-    hopf: &[HopfPoint],
-    edge: f64,
-    left: f64,
-    right: f64,
-) -> Result<f64> {
-    if hopf.iter().any(|h| h.speed == edge) {
-        return Ok(edge);
+/// The critical speed alone (the start of the first unstable interval; 0 if unstable at
+/// arbitrarily low speed, infinity if stable up to `v_max`), m/s.
+///
+/// Bitwise equal to `stability_analysis(sm, v_max)?.critical_speed()`, but it stops at the
+/// first unstable segment and polishes only that boundary: the form used for maps.
+pub fn critical_speed(sm: &StateMatrices, v_max: f64) -> Result<f64> {
+    let scan = Scan::new(sm, v_max)?;
+    for k in 0..=scan.candidates.len() {
+        if scan.segment_unstable(k)? {
+            return Ok(if k == 0 { 0.0 } else { scan.boundary(k - 1)?.0 });
+        }
     }
-    let g = |v: f64| max_real_part(sm, v);
-    let (gl, gr) = (g(left)?, g(right)?);
-    if (gl <= 0.0) == (gr <= 0.0) {
-        return Ok(edge);
-    }
-    brent(g, left, right, gl, gr, 0.0)
+    Ok(f64::INFINITY)
 }
 
 #[cfg(test)]
@@ -585,6 +579,32 @@ mod tests {
         assert_eq!(sa.critical_speed(), 0.0);
         for v in [1e-3, 0.1, 10.0, 299.0] {
             assert!(max_real_part(&sm, v).unwrap() > 0.0);
+        }
+    }
+
+    #[test]
+    fn first_crossing_equals_the_full_analysis_bitwise() {
+        let mut state = 1357_u64;
+        let mut unif = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let base = BogieParams::default();
+        for _ in 0..200 {
+            let mut a = base.to_array();
+            for x in a.iter_mut().take(19) {
+                *x *= 4f64.powf(2.0 * unif() - 1.0);
+            }
+            let sm = simplified_state_matrices(&BogieParams::from_array(&a));
+            for v_max in [80.0, 300.0] {
+                let full = stability_analysis(&sm, v_max).unwrap().critical_speed();
+                assert_eq!(
+                    critical_speed(&sm, v_max).unwrap().to_bits(),
+                    full.to_bits()
+                );
+            }
         }
     }
 

@@ -21,7 +21,7 @@ use crate::integrate::{self, State};
 use crate::model::{self, Mat4, StateMatrices};
 use crate::nonlinear::{self, ContactLaw, KalkerModel};
 use crate::params::{BogieParams, PARAMS};
-use crate::sweep::{check_speed, eigenvalues_over_speed};
+use crate::sweep::{self as sweeps, check_speed, eigenvalues_over_speed, ParamGrid};
 
 fn params_from(array: &PyReadonlyArray1<'_, f64>) -> Result<BogieParams> {
     let values = array.as_slice().map_err(|_| {
@@ -149,6 +149,76 @@ fn stability_analysis(
         .map(|h| (h.speed, h.eigenvalue.re, h.eigenvalue.im, h.destabilising))
         .collect();
     Ok((hopf, sa.intervals))
+}
+
+/// The critical speed alone (first crossing), m/s: bitwise the start of the first interval
+/// of `stability_analysis`.
+#[pyfunction]
+fn critical_speed(
+    py: Python<'_>,
+    params: PyReadonlyArray1<'_, f64>,
+    v_max: f64,
+    contact: &str,
+    hertz: &str,
+) -> PyResult<f64> {
+    let sm = linear_model(&params, contact, hertz);
+    errors::run(py, move || {
+        crate::eigen::critical::critical_speed(&sm?, v_max)
+    })
+}
+
+/// Critical speeds of the parameter sets in the rows of an (n, 22) array, in parallel.
+#[pyfunction]
+fn critical_speeds<'py>(
+    py: Python<'py>,
+    sets: numpy::PyReadonlyArray2<'py, f64>,
+    v_max: f64,
+    contact: &str,
+    hertz: &str,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let arr = sets.as_array();
+    let rows: Vec<Vec<f64>> = arr.rows().into_iter().map(|r| r.to_vec()).collect();
+    let law = ContactLaw::parse(contact, hertz);
+    let out = errors::run(py, move || {
+        let sets: Vec<BogieParams> = rows
+            .iter()
+            .map(|r| BogieParams::from_slice(r))
+            .collect::<Result<_>>()?;
+        sweeps::critical_speeds(&sets, v_max, law?)
+    })?;
+    Ok(Array1::from_vec(out).into_pyarray(py))
+}
+
+/// Critical speeds at the flat indices start..stop of a grid (row-major, last axis
+/// fastest) built from a base set and axes (parameter index, values).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn grid_critical_speeds<'py>(
+    py: Python<'py>,
+    base: PyReadonlyArray1<'py, f64>,
+    axis_indices: Vec<usize>,
+    axis_values: Vec<PyReadonlyArray1<'py, f64>>,
+    start: usize,
+    stop: usize,
+    v_max: f64,
+    contact: &str,
+    hertz: &str,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let base = params_from(&base);
+    let values: Vec<Vec<f64>> = axis_values.iter().map(|a| a.as_array().to_vec()).collect();
+    let law = ContactLaw::parse(contact, hertz);
+    let out = errors::run(py, move || {
+        if axis_indices.len() != values.len() {
+            return Err(BogieError::argument(
+                "axes",
+                "index and value lists of different lengths",
+                "one value array per axis",
+            ));
+        }
+        let grid = ParamGrid::new(base?, axis_indices.into_iter().zip(values).collect())?;
+        grid.critical_speeds(start, stop, v_max, law?)
+    })?;
+    Ok(Array1::from_vec(out).into_pyarray(py))
 }
 
 /// The eigenvector of A(V) for the eigenvalue `re + i im`, shape (8,), largest entry 1.
@@ -384,6 +454,9 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(state_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(eigenvalues, m)?)?;
     m.add_function(wrap_pyfunction!(stability_analysis, m)?)?;
+    m.add_function(wrap_pyfunction!(critical_speed, m)?)?;
+    m.add_function(wrap_pyfunction!(critical_speeds, m)?)?;
+    m.add_function(wrap_pyfunction!(grid_critical_speeds, m)?)?;
     m.add_function(wrap_pyfunction!(mode_shape, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(contact_history, m)?)?;

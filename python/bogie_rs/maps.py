@@ -1,0 +1,268 @@
+"""Stability maps and batched critical speeds (the paper's figures 5-10, Monte Carlo).
+
+Every point's critical speed is exact (the first Hopf crossing from the 16 x 16 Hopf
+pencil, polished to rounding), computed in Rust in parallel with the GIL released. The
+grid is worked through in chunks: memory is the output alone, Ctrl-C stops between
+chunks, and a progress bar (``tqdm``, if installed) appears for maps that take more than a
+second. Results are bitwise identical for any number of threads and any chunk size.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import _checks, _core
+from .params import BogieParams
+from .stability import DEFAULT_V_MAX
+
+__all__ = ["StabilityMap", "critical_speed_grid", "critical_speeds", "stability_map"]
+
+_TARGET_CHUNK_SECONDS = 0.1
+
+
+def _axis(name: str, values: object, what: str) -> tuple[int, np.ndarray]:
+    names = BogieParams.names()
+    if name not in names:
+        BogieParams.info(name)  # raises the ValueError with a suggestion
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{what} for {name} must be a non-empty 1-D array, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        i = int(np.flatnonzero(~np.isfinite(arr))[0])
+        raise ValueError(f"{what}[{i}] = {arr[i]!r} for {name} is not finite")
+    return names.index(name), np.ascontiguousarray(arr)
+
+
+def _progress_bar(total: int, enabled: bool | None, label: str) -> Callable[[int], None] | None:
+    if enabled is False:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None
+    bar = tqdm(total=total, desc=label, unit="pt", leave=False)
+
+    def update(n: int) -> None:
+        bar.update(n)
+        if bar.n >= total:
+            bar.close()
+
+    return update
+
+
+def critical_speed_grid(
+    params: BogieParams,
+    axes: Mapping[str, Sequence[float] | np.ndarray],
+    *,
+    v_max: float = DEFAULT_V_MAX,
+    contact: str = "simplified",
+    hertz: str = "exact",
+    progress: bool | None = None,
+) -> np.ndarray:
+    """Critical speeds over an N-dimensional grid of parameters.
+
+    Parameters
+    ----------
+    params : BogieParams
+        The base set; the grid varies the parameters named in ``axes``.
+    axes : mapping of str to 1-D array_like
+        Parameter name -> values (SI units), in axis order.
+    v_max : float
+        Upper end of the speed range, m/s.
+    contact, hertz : str
+        Creep law, as in :func:`bogie_rs.critical_speed`.
+    progress : bool or None
+        ``True``/``False`` force the progress bar on/off; ``None`` shows it when the grid
+        will take more than a second (and ``tqdm`` is installed).
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 of shape ``tuple(len(v) for v in axes.values())``: V_cr in m/s, ``inf``
+        where stable up to ``v_max``, ``0.0`` where unstable at arbitrarily low speed.
+    """
+    p = _checks.params(params)
+    contact, hertz = _checks.contact_law(contact, hertz)
+    v_max = _checks.positive("v_max", v_max, "m/s")
+    if not axes:
+        raise ValueError("axes must name at least one parameter")
+    indices, values = [], []
+    for name, vals in axes.items():
+        i, arr = _axis(name, vals, "values")
+        indices.append(i)
+        values.append(arr)
+    shape = tuple(len(v) for v in values)
+    total = math.prod(shape)
+    base = p.to_array()
+    out = np.empty(total, dtype=np.float64)
+
+    def run(start: int, stop: int) -> None:
+        out[start:stop] = _core.grid_critical_speeds(
+            base, indices, values, start, stop, v_max, contact, hertz
+        )
+
+    _in_chunks(total, run, progress, "stability map")
+    return out.reshape(shape)
+
+
+def _in_chunks(
+    total: int, run: Callable[[int, int], None], progress: bool | None, label: str
+) -> None:
+    """Runs ``run(start, stop)`` over ``0..total`` in chunks of about 0.1 s each."""
+    start = 0
+    chunk = min(total, 256)
+    update: Callable[[int], None] | None = None
+    t0 = time.perf_counter()
+    while start < total:
+        stop = min(total, start + chunk)
+        t = time.perf_counter()
+        run(start, stop)  # Ctrl-C is raised here, between chunks
+        elapsed = time.perf_counter() - t
+        if update is None and progress is not False:
+            remaining = (time.perf_counter() - t0) / stop * (total - stop)
+            if progress or remaining > 1.0:
+                update = _progress_bar(total, True, label)
+                if update is not None:
+                    update(stop)
+        elif update is not None:
+            update(stop - start)
+        start = stop
+        per_point = elapsed / max(1, stop - (stop - chunk if stop - chunk > 0 else 0))
+        chunk = int(min(max(64, _TARGET_CHUNK_SECONDS / max(per_point, 1e-9)), 1 << 16))
+
+
+def critical_speeds(
+    sets: Iterable[BogieParams],
+    *,
+    v_max: float = DEFAULT_V_MAX,
+    contact: str = "simplified",
+    hertz: str = "exact",
+    progress: bool | None = None,
+) -> np.ndarray:
+    """Critical speeds of many parameter sets (Monte Carlo, optimisers), in parallel.
+
+    Returns a float64 array of the sets' V_cr in m/s, in input order (``inf`` / ``0.0`` at
+    the ends, as :func:`bogie_rs.critical_speed`).
+    """
+    rows = [_checks.params(s).to_array() for s in sets]
+    contact, hertz = _checks.contact_law(contact, hertz)
+    v_max = _checks.positive("v_max", v_max, "m/s")
+    if not rows:
+        return np.empty(0)
+    table = np.ascontiguousarray(np.stack(rows))
+    out = np.empty(len(rows))
+
+    def run(start: int, stop: int) -> None:
+        out[start:stop] = _core.critical_speeds(table[start:stop], v_max, contact, hertz)
+
+    _in_chunks(len(rows), run, progress, "critical speeds")
+    return out
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """Critical speed over a grid of two parameters (figures 5-10)."""
+
+    x_name: str
+    """Parameter varied along the first axis."""
+    x: np.ndarray
+    """Its values (SI units), shape (nx,)."""
+    y_name: str
+    """Parameter varied along the second axis."""
+    y: np.ndarray
+    """Its values, shape (ny,)."""
+    vcr: np.ndarray
+    """Critical speeds, m/s, shape (nx, ny): ``vcr[i, j]`` belongs to ``x[i], y[j]``;
+    ``inf`` where stable up to ``v_max``, ``0.0`` where unstable at arbitrarily low speed."""
+    v_max: float = DEFAULT_V_MAX
+    """Upper end of the speed range searched, m/s."""
+    contact: str = "simplified"
+    """Creep law."""
+    hertz: str = "exact"
+    """Hertz coefficients (Kalker contact)."""
+    params: BogieParams = field(default_factory=BogieParams, repr=False)
+    """The base parameter set."""
+
+    def save(self, path: str | Path) -> None:
+        """Write the map: ``.npz`` (arrays and metadata) or ``.csv`` (one row per point:
+        x, y, V_cr in m/s; ``inf`` written as ``inf``)."""
+        path = Path(path)
+        if path.suffix == ".npz":
+            np.savez(
+                path,
+                x=self.x,
+                y=self.y,
+                vcr=self.vcr,
+                x_name=self.x_name,
+                y_name=self.y_name,
+                v_max=self.v_max,
+                contact=self.contact,
+                hertz=self.hertz,
+                params=self.params.to_array(),
+            )
+        elif path.suffix == ".csv":
+            xx, yy = np.meshgrid(self.x, self.y, indexing="ij")
+            data = np.column_stack([xx.ravel(), yy.ravel(), self.vcr.ravel()])
+            header = f"{self.x_name},{self.y_name},vcr_m_s"
+            np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
+        else:
+            raise ValueError(f"unknown map file type {path.suffix!r}: use .npz or .csv")
+
+
+def stability_map(
+    params: BogieParams,
+    x_name: str,
+    x_values: Sequence[float] | np.ndarray,
+    y_name: str,
+    y_values: Sequence[float] | np.ndarray,
+    *,
+    v_max: float = DEFAULT_V_MAX,
+    contact: str = "simplified",
+    hertz: str = "exact",
+    progress: bool | None = None,
+) -> StabilityMap:
+    """The critical speed over a grid of two parameters of ``params``.
+
+    Parameters
+    ----------
+    params : BogieParams
+        The base set.
+    x_name, y_name : str
+        Two different parameter names (any of :meth:`BogieParams.names`).
+    x_values, y_values : 1-D array_like
+        Their values, SI units.
+    v_max : float
+        Upper end of the speed range, m/s.
+    contact, hertz : str
+        Creep law, as in :func:`bogie_rs.critical_speed`.
+    progress : bool or None
+        Progress bar on/off/automatic (see :func:`critical_speed_grid`).
+
+    Returns
+    -------
+    StabilityMap
+        With ``vcr`` of shape ``(len(x_values), len(y_values))``.
+
+    Examples
+    --------
+    >>> import numpy as np, bogie_rs as br
+    >>> m = br.stability_map(br.BogieParams(), "k_x", np.geomspace(1e5, 1e7, 5),
+    ...                      "k_y", np.geomspace(1e5, 1e7, 4))
+    >>> m.vcr.shape
+    (5, 4)
+    """
+    if x_name == y_name:
+        raise ValueError(f"x_name and y_name must differ, got {x_name!r} twice")
+    _, x = _axis(x_name, x_values, "x_values")
+    _, y = _axis(y_name, y_values, "y_values")
+    p = _checks.params(params)
+    vcr = critical_speed_grid(
+        p, {x_name: x, y_name: y}, v_max=v_max, contact=contact, hertz=hertz, progress=progress
+    )
+    return StabilityMap(x_name, x, y_name, y, vcr, float(v_max), contact, hertz, p)
