@@ -1,6 +1,6 @@
 //! Rough timing of the pieces of the exact critical-speed computation (not a benchmark:
 //! see benches/ for the measured, side-by-side figures).
-use bogie_rs::eigen::critical::{hopf_candidates, stability_analysis};
+use bogie_rs::eigen::critical::{critical_speed, hopf_candidates, stability_analysis};
 use bogie_rs::eigen::eigenvalues8;
 use bogie_rs::model::simplified_state_matrices;
 use bogie_rs::params::BogieParams;
@@ -25,6 +25,14 @@ fn main() {
     }
     println!(
         "candidates (28x28): {:.2} us ({nc} candidates)",
+        t.elapsed().as_secs_f64() / n as f64 * 1e6
+    );
+    let t = Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(critical_speed(&sm, 300.0).unwrap());
+    }
+    println!(
+        "critical speed (first crossing): {:.2} us",
         t.elapsed().as_secs_f64() / n as f64 * 1e6
     );
     let t = Instant::now();

@@ -20,6 +20,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use crate::eigen::modes::eigenvector;
 use crate::eigen::{eigenvalues, eigenvalues8};
 use crate::error::{BogieError, Result};
 use crate::model::{Mat4, Mat8, StateMatrices};
@@ -312,7 +313,11 @@ fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<Ho
     if start.re.abs() > 1e-5 * start.norm().max(1e-3 * scale) {
         return Ok(None); // lambda_i + lambda_j = 0 off the imaginary axis
     }
-    // Real part of the eigenvalue tracked from `start` (nearest in the complex plane).
+    if let Some(h) = newton_hopf(sm, v, start, lo, hi)? {
+        return Ok(Some(h));
+    }
+    // Fallback: Brent's method on the real part of the eigenvalue tracked from `start`
+    // (nearest in the complex plane), which also recognises touches (no sign change).
     let tracked = |speed: f64| -> Result<f64> {
         Ok(nearest_upper(&sm.at(speed), Complex64::new(0.0, start.im))?.map_or(f64::NAN, |z| z.re))
     };
@@ -335,6 +340,57 @@ fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<Ho
         }
         h *= 10.0;
     }
+}
+
+const MAX_NEWTON_STEPS: usize = 8;
+
+/// Newton's method on `Re lambda(V) = 0` for the eigenvalue `start` of `A(v)`, with the
+/// exact derivative `d lambda / dV = w^T (dA/dV) x / (w^T x)` from the right and left
+/// eigenvectors (`dA/dV = -A1 / V^2`). `None` when it does not settle inside `(lo, hi)`
+/// or the crossing is not transversal enough to be certain (then Brent decides).
+fn newton_hopf(
+    sm: &StateMatrices,
+    v0: f64,
+    start: Complex64,
+    lo: f64,
+    hi: f64,
+) -> Result<Option<HopfPoint>> {
+    let (mut v, mut lam) = (v0, start);
+    for _ in 0..MAX_NEWTON_STEPS {
+        let a = sm.at(v);
+        let (Ok(x), Ok(w)) = (eigenvector(&a, lam), eigenvector(&a.transpose(), lam)) else {
+            return Ok(None);
+        };
+        let da = (sm.a1 * (-1.0 / (v * v))).map(Complex64::from);
+        let num = (w.transpose() * da * x)[(0, 0)];
+        let den = (w.transpose() * x)[(0, 0)];
+        if den.norm() == 0.0 {
+            return Ok(None);
+        }
+        let dl = num / den;
+        // Rounding noise of Re(lambda) and the speed resolution it allows.
+        let noise = 16.0 * f64::EPSILON * a.amax().max(lam.norm());
+        let decisive = dl.re.abs() * (hi - lo) > 1e3 * noise;
+        let v_new = v - lam.re / dl.re;
+        if !decisive || v_new.is_nan() || v_new <= lo || v_new >= hi {
+            return Ok(None); // (nearly) tangential, or leaving the window: Brent decides
+        }
+        let predicted = lam + dl * (v_new - v);
+        let Some(next) = nearest_upper(&sm.at(v_new), predicted)? else {
+            return Ok(None);
+        };
+        let (v_prev, dre) = (v, dl.re);
+        v = v_new;
+        lam = next;
+        if (v - v_prev).abs() <= 4.0 * f64::EPSILON * v + noise / dre.abs() {
+            return Ok(Some(HopfPoint {
+                speed: v,
+                eigenvalue: lam,
+                destabilising: dre > 0.0,
+            }));
+        }
+    }
+    Ok(None)
 }
 
 /// Whether the state matrix has an eigenvalue with a (numerically) positive real part.
