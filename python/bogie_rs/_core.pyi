@@ -8,6 +8,32 @@ calling these directly: it validates arguments and gives clearer errors.
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "MAX_SAMPLES",
+    "ConvergenceError",
+    "InternalError",
+    "NonFiniteError",
+    "NumericalError",
+    "__version__",
+    "_force_panic",
+    "check_params",
+    "contact_history",
+    "contact_patch",
+    "critical_speed",
+    "critical_speeds",
+    "eigenvalues",
+    "grid_critical_speeds",
+    "hertz_mn",
+    "kalker_coefficients",
+    "linearised_creep",
+    "mode_shape",
+    "param_table",
+    "simulate",
+    "stability_analysis",
+    "state_matrix",
+    "system_matrices",
+]
+
 __version__: str
 MAX_SAMPLES: int
 """Largest number of samples one simulation may return."""
@@ -31,7 +57,7 @@ def check_params(params: npt.NDArray[np.float64]) -> None:
     """Raises ValueError naming the first invalid parameter."""
 
 def system_matrices(
-    params: npt.NDArray[np.float64],
+    params: npt.NDArray[np.float64], contact: str, hertz: str
 ) -> tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
@@ -40,33 +66,87 @@ def system_matrices(
 ]:
     """(M, C0, C1, K) of eqs 7-10, each (4, 4)."""
 
-def state_matrix(params: npt.NDArray[np.float64], v: float) -> npt.NDArray[np.float64]:
+def state_matrix(
+    params: npt.NDArray[np.float64], v: float, contact: str, hertz: str
+) -> npt.NDArray[np.float64]:
     """A(V) of eq 15, (8, 8); V in m/s."""
 
 def eigenvalues(
-    params: npt.NDArray[np.float64], speeds: npt.NDArray[np.float64]
+    params: npt.NDArray[np.float64], speeds: npt.NDArray[np.float64], contact: str, hertz: str
 ) -> npt.NDArray[np.complex128]:
     """(n, 8) eigenvalues, sorted by real then imaginary part (descending)."""
 
 def stability_analysis(
-    params: npt.NDArray[np.float64], v_max: float
+    params: npt.NDArray[np.float64], v_max: float, contact: str, hertz: str
 ) -> tuple[list[tuple[float, float, float, bool]], list[tuple[float, float]]]:
     """([(speed, Re, Im, destabilising)], [(V_start, V_end)]) on (0, v_max]."""
 
+def critical_speed(
+    params: npt.NDArray[np.float64], v_max: float, contact: str, hertz: str
+) -> float:
+    """First crossing on (0, v_max], m/s (0.0 or inf at the ends)."""
+
+def critical_speeds(
+    sets: npt.NDArray[np.float64], v_max: float, contact: str, hertz: str
+) -> npt.NDArray[np.float64]:
+    """Critical speeds of the rows of an (n, 22) parameter array, in parallel."""
+
+def grid_critical_speeds(
+    base: npt.NDArray[np.float64],
+    axis_indices: list[int],
+    axis_values: list[npt.NDArray[np.float64]],
+    start: int,
+    stop: int,
+    v_max: float,
+    contact: str,
+    hertz: str,
+) -> npt.NDArray[np.float64]:
+    """Critical speeds at flat indices start..stop of a row-major parameter grid."""
+
+def contact_patch(
+    q: float,
+    wheel_radius: float,
+    rail_head_radius: float,
+    e: float,
+    nu: float,
+    yaw: float,
+    hertz: str,
+) -> dict[str, float]:
+    """Hertz ellipse and Kalker coefficients of one wheel."""
+
+def hertz_mn(theta: float, hertz: str) -> tuple[float, float]:
+    """Hertz's (m, n) for theta in (0, pi/2] rad."""
+
+def kalker_coefficients(a_over_b: float, nu: float) -> tuple[float, float, float]:
+    """Kalker's (C11, C22, C23)."""
+
+def linearised_creep(params: npt.NDArray[np.float64], hertz: str) -> tuple[float, float, float]:
+    """(f11, f22, f23) at the centred position: N, N, N m."""
+
+def contact_history(
+    params: npt.NDArray[np.float64], v: float, states: npt.NDArray[np.float64], hertz: str
+) -> dict[str, npt.NDArray[np.float64]]:
+    """Per-wheel (n, 4) arrays radius, a, b, f11, f22, f23, U, S along a response."""
+
 def mode_shape(
-    params: npt.NDArray[np.float64], v: float, re: float, im: float
+    params: npt.NDArray[np.float64], v: float, re: float, im: float, contact: str, hertz: str
 ) -> npt.NDArray[np.complex128]:
     """(8,) eigenvector of A(V) for the eigenvalue re + i im, largest entry 1."""
 
-def simulate_linear(
+def simulate(
     params: npt.NDArray[np.float64],
     v: float,
     x0: npt.NDArray[np.float64],
     dt: float,
     n_steps: int,
     method: str,
-) -> npt.NDArray[np.float64]:
-    """(n_steps + 1, 8) states on t_k = k dt; method "rk4" or "analytic"."""
+    contact: str,
+    hertz: str,
+    rtol: float,
+    atol: float,
+    max_steps: int,
+) -> tuple[npt.NDArray[np.float64], tuple[int, int, int]]:
+    """((n_steps + 1, 8) states on t_k = k dt, (accepted, rejected, evaluations))."""
 
 def _force_panic() -> None:
     """Panics in Rust on purpose (tests the panic barrier)."""

@@ -142,8 +142,8 @@ def kalker_coefficients(a_over_b: float | np.ndarray, nu: float) -> tuple:
     """
     nu = _checks.real("nu", nu, "-")
     if np.ndim(a_over_b) == 0:
-        g = _checks.positive("a_over_b", a_over_b, "-")
-        return _core.kalker_coefficients(g, nu)
+        ratio = _checks.positive("a_over_b", a_over_b, "-")
+        return _core.kalker_coefficients(ratio, nu)
     if np.iscomplexobj(a_over_b):
         raise TypeError("a_over_b must be real, got a complex array")
     g = np.asarray(a_over_b, dtype=np.float64)

@@ -28,9 +28,12 @@ _TARGET_CHUNK_SECONDS = 0.1
 
 def _axis(name: str, values: object, what: str) -> tuple[int, np.ndarray]:
     names = BogieParams.names()
-    if name not in names:
-        BogieParams.info(name)  # raises the ValueError with a suggestion
-    arr = np.asarray(values, dtype=np.float64)
+    if not isinstance(name, str) or name not in names:
+        raise ValueError(f"unknown parameter name {name!r} for {what}; known: {', '.join(names)}")
+    raw = np.asarray(values)
+    if raw.dtype.kind not in "fiu" or raw.dtype == np.bool_:
+        raise TypeError(f"{what} for {name} must be real numbers ({BogieParams.info(name).unit})")
+    arr = np.array(raw, dtype=np.float64)  # a copy: the map must not alias the caller's array
     if arr.ndim != 1 or arr.size == 0:
         raise ValueError(f"{what} for {name} must be a non-empty 1-D array, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):

@@ -375,20 +375,22 @@ fn newton_hopf(
         if !decisive || v_new.is_nan() || v_new <= lo || v_new >= hi {
             return Ok(None); // (nearly) tangential, or leaving the window: Brent decides
         }
+        let step = (v_new - v).abs();
         let predicted = lam + dl * (v_new - v);
+        // Newton converges quadratically: after a step below 1e-8 V the next one would be
+        // below rounding, so the step is accepted with the first-order eigenvalue update.
+        if step <= 1e-8 * v_new || step <= 4.0 * f64::EPSILON * v_new + noise / dl.re.abs() {
+            return Ok(Some(HopfPoint {
+                speed: v_new,
+                eigenvalue: Complex64::new(0.0, predicted.im),
+                destabilising: dl.re > 0.0,
+            }));
+        }
         let Some(next) = nearest_upper(&sm.at(v_new), predicted)? else {
             return Ok(None);
         };
-        let (v_prev, dre) = (v, dl.re);
         v = v_new;
         lam = next;
-        if (v - v_prev).abs() <= 4.0 * f64::EPSILON * v + noise / dre.abs() {
-            return Ok(Some(HopfPoint {
-                speed: v,
-                eigenvalue: lam,
-                destabilising: dre > 0.0,
-            }));
-        }
     }
     Ok(None)
 }
@@ -447,6 +449,16 @@ impl<'a> Scan<'a> {
 
     fn segment_unstable(&self, k: usize) -> Result<bool> {
         is_unstable(self.sm, self.samples[k])
+    }
+
+    /// Stability of segment `k + 1` given segment `k` and the polished boundary between
+    /// them: a transversal destabilising Hopf crossing out of a stable segment makes it
+    /// unstable (two eigenvalues enter the right half-plane); anything else is sampled.
+    fn next_unstable(&self, k: usize, unstable_k: bool, hopf: Option<&HopfPoint>) -> Result<bool> {
+        match hopf {
+            Some(h) if !unstable_k && h.destabilising => Ok(true),
+            _ => self.segment_unstable(k + 1),
+        }
     }
 
     /// Candidate `i` polished: its Hopf point if it is one, and the speed to use as a
@@ -509,9 +521,13 @@ pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAna
 /// first unstable segment and polishes only that boundary: the form used for maps.
 pub fn critical_speed(sm: &StateMatrices, v_max: f64) -> Result<f64> {
     let scan = Scan::new(sm, v_max)?;
-    for k in 0..=scan.candidates.len() {
-        if scan.segment_unstable(k)? {
-            return Ok(if k == 0 { 0.0 } else { scan.boundary(k - 1)?.0 });
+    if scan.segment_unstable(0)? {
+        return Ok(0.0);
+    }
+    for i in 0..scan.candidates.len() {
+        let (speed, hopf) = scan.boundary(i)?;
+        if scan.next_unstable(i, false, hopf.as_ref())? {
+            return Ok(speed);
         }
     }
     Ok(f64::INFINITY)

@@ -1,0 +1,816 @@
+"""Stability maps and batched critical speeds (``bogie_rs.maps``): every point bitwise
+equal to the pointwise ``critical_speed``, agreement with the NumPy reference's dense
+sweep + bisection, independence of thread count and chunking, files, bad input, progress
+bars and concurrent use."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import textwrap
+import threading
+import types
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import VARIED_PARAMETERS, random_param_sets
+
+import bogie_rs as br
+from bogie_rs import BogieParams, maps
+from bogie_rs import reference as ref
+from bogie_rs.stability import DEFAULT_V_MAX
+
+REL_TOL = 1e-9
+COARSE_GRID = 600  # reference grid spacing 0.5 m/s up to 300 m/s
+FINE_GRID = 12000  # used only when the coarse grid sees a different number of intervals
+
+# From tests/test_stability.py: unstable in a window about (85.87, 102.91) m/s, stable
+# again above it and unstable again from about 153.20 m/s.
+WINDOW_SET: dict[str, float] = {
+    "m_f": 6240.0,
+    "m_r": 975.0,
+    "I_f": 1460.0,
+    "I_r": 1220.0,
+    "k_x": 142000.0,
+    "k_y": 647000.0,
+    "c_x": 2570.0,
+    "c_y": 9580.0,
+    "k_s": 559000.0,
+    "c_s": 38800.0,
+    "K_b": 192000.0,
+    "s": 0.387,
+    "s_a": 1.46,
+    "l": 1.41,
+    "r0": 0.523,
+    "delta0": 0.072,
+    "Q": 106000.0,
+    "mu_x": 54.9,
+    "mu_y": 158.0,
+}
+
+# From tests/test_stability.py: a window about (94.271, 94.556) m/s, 0.3 % wide.
+NARROW_SET: dict[str, float] = {**WINDOW_SET, "k_s": 419000.0, "r0": 0.533, "m_f": 6044.0}
+
+# Around WINDOW_SET the window closes along a line through the (k_s, r0) plane: on one
+# side V_cr is the window's onset (~80-91 m/s, ~4.4 Hz), on the other the onset of the
+# upper interval (~139-160 m/s, ~3.5-3.8 Hz), so V_cr jumps across the map.
+WINDOW_KS = np.linspace(380e3, 600e3, 8)
+WINDOW_R0 = np.linspace(0.515, 0.545, 8)
+
+
+def _with_zero(values: np.ndarray) -> np.ndarray:
+    return np.concatenate([[0.0], values])
+
+
+# (x_name, x_values, y_name, y_values) of the paper's figures 5-10, over wide ranges;
+# nx != ny everywhere so that a transposed result cannot pass. The k_x/k_y map reaches
+# both ends: inf (stable up to v_max) and 0.0 (det K < 0: divergent at every speed).
+FIGURE_MAPS: list[tuple[str, np.ndarray, str, np.ndarray]] = [
+    ("I_f", np.geomspace(100.0, 5000.0, 5), "I_r", np.geomspace(100.0, 5000.0, 4)),
+    ("m_f", np.geomspace(300.0, 8000.0, 4), "m_r", np.geomspace(300.0, 8000.0, 5)),
+    ("k_x", np.geomspace(1e4, 1e8, 6), "k_y", np.geomspace(1e4, 1e8, 5)),
+    ("k_s", _with_zero(np.geomspace(1e4, 1e7, 4)), "K_b", _with_zero(np.geomspace(1e4, 1e7, 3))),
+    ("s_a", np.linspace(0.0, 2.0, 5), "s", np.linspace(0.8, 2.0, 4)),
+    ("Q", np.geomspace(1e4, 2e5, 4), "delta0", np.linspace(0.0, 0.4, 5)),
+]
+FIGURE_IDS = [f"{x}-{y}" for x, _, y, _ in FIGURE_MAPS]
+
+
+# ---------------------------------------------------------------------------------------
+# Helpers
+# ---------------------------------------------------------------------------------------
+
+
+def bits(values: object) -> np.ndarray:
+    """The IEEE-754 bit patterns of float64 values (so 0.0 != -0.0 and nan == nan)."""
+    return np.ascontiguousarray(values, dtype=np.float64).view(np.uint64)
+
+
+def assert_bitwise_equal(actual: np.ndarray, expected: np.ndarray) -> None:
+    actual = np.asarray(actual)
+    expected = np.asarray(expected)
+    assert actual.dtype == np.float64, actual.dtype
+    assert actual.shape == expected.shape, (actual.shape, expected.shape)
+    differ = bits(actual) != bits(expected)
+    if differ.any():
+        where = [tuple(int(k) for k in idx) for idx in np.argwhere(differ)[:5]]
+        pairs = [(w, actual[w], expected[w]) for w in where]
+        raise AssertionError(f"{int(differ.sum())} entries differ, first: {pairs}")
+
+
+def pointwise_map(
+    p: BogieParams,
+    x_name: str,
+    x: Sequence[float] | np.ndarray,
+    y_name: str,
+    y: Sequence[float] | np.ndarray,
+    **kwargs: object,
+) -> np.ndarray:
+    """critical_speed at every point of the map, one call each."""
+    out = np.empty((len(x), len(y)))
+    for i, xi in enumerate(x):
+        for j, yj in enumerate(y):
+            q = p.replace(**{x_name: float(xi), y_name: float(yj)})
+            out[i, j] = br.critical_speed(q, **kwargs)  # type: ignore[arg-type]
+    return out
+
+
+def relative_difference(actual: float, expected: float) -> float:
+    if actual == expected:
+        return 0.0
+    if expected in (0.0, math.inf) or actual in (0.0, math.inf):
+        return math.inf  # 0.0 and inf must agree exactly
+    return abs(actual - expected) / abs(expected)
+
+
+def reference_intervals(
+    p: BogieParams, v_max: float, expected_count: int
+) -> list[tuple[float, float]]:
+    """The reference's sweep + bisection; a 20x finer grid decides if the coarse grid sees
+    a different number of intervals (a window narrower than its spacing)."""
+    intervals = ref.stability_intervals(p, v_max=v_max, n_grid=COARSE_GRID)
+    if len(intervals) != expected_count:
+        intervals = ref.stability_intervals(p, v_max=v_max, n_grid=FINE_GRID)
+    return intervals
+
+
+def reference_vcr(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> float:
+    intervals = reference_intervals(p, v_max, len(br.stability_intervals(p, v_max)))
+    return intervals[0][0] if intervals else math.inf
+
+
+def check_against_reference(m: br.StabilityMap) -> None:
+    worst = 0.0
+    for i, xi in enumerate(m.x):
+        for j, yj in enumerate(m.y):
+            q = m.params.replace(**{m.x_name: float(xi), m.y_name: float(yj)})
+            expected = reference_vcr(q, m.v_max)
+            diff = relative_difference(float(m.vcr[i, j]), expected)
+            assert diff < REL_TOL, (m.x_name, xi, m.y_name, yj, m.vcr[i, j], expected)
+            worst = max(worst, diff)
+    assert worst < REL_TOL
+
+
+# ---------------------------------------------------------------------------------------
+# 1. stability_map equals the pointwise critical speed, bitwise
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("x_name", "x", "y_name", "y"), FIGURE_MAPS, ids=FIGURE_IDS)
+def test_figure_map_equals_pointwise_critical_speed(
+    x_name: str, x: np.ndarray, y_name: str, y: np.ndarray
+) -> None:
+    p = BogieParams()
+    m = br.stability_map(p, x_name, x, y_name, y)
+    assert isinstance(m, br.StabilityMap)
+    assert (m.x_name, m.y_name) == (x_name, y_name)
+    assert_bitwise_equal(m.x, x)
+    assert_bitwise_equal(m.y, y)
+    assert m.vcr.shape == (len(x), len(y))
+    assert (m.v_max, m.contact, m.hertz) == (DEFAULT_V_MAX, "simplified", "exact")
+    assert m.params == p
+    assert_bitwise_equal(m.vcr, pointwise_map(p, x_name, x, y_name, y))
+    # ... and the start of the first unstable interval of the full analysis
+    for i, xi in enumerate(x):
+        for j, yj in enumerate(y):
+            intervals = br.stability_intervals(p.replace(**{x_name: xi, y_name: yj}))
+            first = intervals[0][0] if intervals else math.inf
+            assert bits(m.vcr[i, j]) == bits(first), (xi, yj, m.vcr[i, j], intervals)
+    # the map is not trivially constant
+    assert len(np.unique(m.vcr)) > m.vcr.size // 2
+
+
+def test_map_reaching_both_ends_equals_pointwise() -> None:
+    """inf (stable up to v_max) and 0.0 (unstable at every speed) are reproduced exactly."""
+    x_name, x, y_name, y = FIGURE_MAPS[2]
+    m = br.stability_map(BogieParams(), x_name, x, y_name, y)
+    assert np.isinf(m.vcr).sum() >= 3 and (m.vcr == 0.0).sum() >= 3
+    assert not np.isnan(m.vcr).any()
+    assert not np.any(np.signbit(m.vcr))  # 0.0, never -0.0
+    assert_bitwise_equal(m.vcr, pointwise_map(BogieParams(), x_name, x, y_name, y))
+
+
+@pytest.mark.parametrize("v_max", [80.0, 150.0])
+def test_map_with_other_v_max_equals_pointwise(v_max: float) -> None:
+    x_name, x, y_name, y = FIGURE_MAPS[2]
+    p = BogieParams()
+    m = br.stability_map(p, x_name, x, y_name, y, v_max=v_max)
+    assert m.v_max == v_max
+    assert_bitwise_equal(m.vcr, pointwise_map(p, x_name, x, y_name, y, v_max=v_max))
+    full = br.stability_map(p, x_name, x, y_name, y)
+    # v_max is passed on: points unstable only above v_max become inf
+    assert np.any(np.isinf(m.vcr) & np.isfinite(full.vcr))
+    # below v_max the same crossings, to rounding (the scan's samples depend on v_max)
+    below = full.vcr <= v_max
+    assert below.sum() >= 5
+    np.testing.assert_allclose(m.vcr[below], full.vcr[below], rtol=1e-11, atol=0.0)
+
+
+def test_window_sets_map_equals_pointwise() -> None:
+    for base in (WINDOW_SET, NARROW_SET):
+        p = BogieParams(**base)
+        ks, r0 = WINDOW_KS[::2], WINDOW_R0[::3]
+        m = br.stability_map(p, "k_s", ks, "r0", r0)
+        assert_bitwise_equal(m.vcr, pointwise_map(p, "k_s", ks, "r0", r0))
+
+
+def test_random_maps_equal_pointwise() -> None:
+    """Small maps over random pairs of parameters around random bases (seeded)."""
+    rng = np.random.default_rng(20240611)
+    bases = random_param_sets(seed=17, n=12)
+    for p in bases:
+        x_name, y_name = (str(n) for n in rng.choice(VARIED_PARAMETERS, 2, replace=False))
+        x = getattr(p, x_name) * np.geomspace(0.5, 2.0, 3)
+        y = getattr(p, y_name) * np.exp(rng.uniform(-0.7, 0.7, 4))
+        m = br.stability_map(p, x_name, x, y_name, y)
+        assert m.vcr.shape == (3, 4)
+        assert_bitwise_equal(m.vcr, pointwise_map(p, x_name, x, y_name, y))
+
+
+# ---------------------------------------------------------------------------------------
+# 2. Maps against the NumPy reference
+# ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("x_name", "x", "y_name", "y"), FIGURE_MAPS, ids=FIGURE_IDS)
+def test_figure_map_matches_reference(
+    x_name: str, x: np.ndarray, y_name: str, y: np.ndarray
+) -> None:
+    check_against_reference(br.stability_map(BogieParams(), x_name, x, y_name, y))
+
+
+def test_window_map_matches_reference_across_mode_jumps() -> None:
+    """An 8 x 8 map around the restabilising set: some points have a window of
+    instability below a stable range, and V_cr jumps between modes across the map."""
+    p = BogieParams(**WINDOW_SET)
+    m = br.stability_map(p, "k_s", WINDOW_KS, "r0", WINDOW_R0)
+
+    n_windows = n_single = 0
+    has_window = np.zeros(m.vcr.shape, dtype=bool)
+    for i, ks in enumerate(WINDOW_KS):
+        for j, r0 in enumerate(WINDOW_R0):
+            q = p.replace(k_s=ks, r0=r0)
+            intervals = br.stability_intervals(q)
+            assert m.vcr[i, j] == intervals[0][0]
+            # the reference sees the same intervals (so the same V_cr) to 1e-9
+            expected = reference_intervals(q, DEFAULT_V_MAX, len(intervals))
+            assert len(expected) == len(intervals), (ks, r0, intervals, expected)
+            for got, want in zip(intervals, expected, strict=True):
+                assert relative_difference(got[0], want[0]) < REL_TOL, (ks, r0, got, want)
+                assert relative_difference(got[1], want[1]) < REL_TOL, (ks, r0, got, want)
+            assert relative_difference(float(m.vcr[i, j]), expected[0][0]) < REL_TOL
+            if len(intervals) >= 2:
+                (a1, b1), (a2, _) = intervals[0], intervals[1]
+                # unstable in the window, stable above it (reference eigenvalues)
+                assert ref.max_real_part(q, 0.5 * (a1 + b1)) > 0.0
+                assert ref.max_real_part(q, 0.5 * (b1 + a2)) < 0.0
+                has_window[i, j] = True
+                n_windows += 1
+            else:
+                n_single += 1
+    assert n_windows >= 5 and n_single >= 5, (n_windows, n_single)
+
+    # V_cr is discontinuous: neighbours differ by more than 30 % where the window closes
+    jumps = []
+    for i, j, di, dj in [(i, j, 1, 0) for i in range(7) for j in range(8)] + [
+        (i, j, 0, 1) for i in range(8) for j in range(7)
+    ]:
+        a, b = float(m.vcr[i, j]), float(m.vcr[i + di, j + dj])
+        if abs(a - b) > 0.3 * min(a, b):
+            jumps.append(((i, j), (i + di, j + dj)))
+    assert len(jumps) >= 4, jumps
+    for lo_hi in jumps:
+        (i, j), (k, n) = lo_hi
+        assert has_window[i, j] != has_window[k, n], lo_hi  # one side has the window
+        modes = [br.critical_mode(p.replace(k_s=WINDOW_KS[a], r0=WINDOW_R0[b])) for a, b in lo_hi]
+        assert modes[0] is not None and modes[1] is not None
+        f0, f1 = modes[0].frequency, modes[1].frequency
+        assert abs(f0 - f1) > 0.1 * min(f0, f1), (lo_hi, f0, f1)  # a different mode
+        for a, b in lo_hi:  # both sides match the reference
+            q = p.replace(k_s=WINDOW_KS[a], r0=WINDOW_R0[b])
+            assert relative_difference(float(m.vcr[a, b]), reference_vcr(q)) < REL_TOL
+
+
+# ---------------------------------------------------------------------------------------
+# 3. critical_speed_grid and critical_speeds
+# ---------------------------------------------------------------------------------------
+
+
+def test_grid_with_one_axis() -> None:
+    p = BogieParams()
+    delta0 = np.linspace(0.0, 0.4, 9)
+    grid = br.critical_speed_grid(p, {"delta0": delta0})
+    expected = np.array([br.critical_speed(p.replace(delta0=d)) for d in delta0])
+    assert_bitwise_equal(grid, expected)
+    assert grid[0] == math.inf  # no conicity, no hunting
+    assert_bitwise_equal(grid, br.critical_speeds([p.replace(delta0=d) for d in delta0]))
+
+
+def test_grid_with_two_axes_equals_map_and_follows_axis_order() -> None:
+    p = BogieParams()
+    kx, ky = np.geomspace(1e5, 1e7, 4), np.geomspace(1e5, 3e7, 3)
+    grid = br.critical_speed_grid(p, {"k_x": kx, "k_y": ky})
+    assert grid.shape == (4, 3)
+    assert_bitwise_equal(grid, br.stability_map(p, "k_x", kx, "k_y", ky).vcr)
+    assert_bitwise_equal(grid, pointwise_map(p, "k_x", kx, "k_y", ky))
+    swapped = br.critical_speed_grid(p, {"k_y": ky, "k_x": kx})
+    assert swapped.shape == (3, 4)
+    assert_bitwise_equal(swapped, grid.T)
+
+
+def test_grid_with_three_axes() -> None:
+    p = BogieParams()
+    axes = {
+        "k_x": np.geomspace(1e5, 1e7, 3),
+        "Q": np.array([3e4, 6e4, 9e4, 1.2e5]),
+        "delta0": np.array([0.05, 0.15]),
+    }
+    grid = br.critical_speed_grid(p, axes)
+    assert grid.shape == (3, 4, 2) and grid.dtype == np.float64
+    expected = np.empty(grid.shape)
+    for i, kx in enumerate(axes["k_x"]):
+        for j, q in enumerate(axes["Q"]):
+            for k, d in enumerate(axes["delta0"]):
+                expected[i, j, k] = br.critical_speed(p.replace(k_x=kx, Q=q, delta0=d))
+    assert_bitwise_equal(grid, expected)
+    finite = grid[np.isfinite(grid)]
+    assert finite.size >= 15 and len(np.unique(finite)) == finite.size
+
+
+def test_grid_accepts_lists_and_a_dict_of_parameters() -> None:
+    base = {"k_x": 2e6, "delta0": 0.2}
+    grid = br.critical_speed_grid(base, {"k_y": [2e5, 5e5]})  # type: ignore[arg-type]
+    p = BogieParams(**base)
+    expected = [br.critical_speed(p.replace(k_y=v)) for v in (2e5, 5e5)]
+    assert_bitwise_equal(grid, np.array(expected))
+
+
+def test_critical_speeds_equals_pointwise_on_random_sets() -> None:
+    sets = random_param_sets(seed=23, n=150)
+    got = br.critical_speeds(sets)
+    assert_bitwise_equal(got, np.array([br.critical_speed(p) for p in sets]))
+    assert (got == 0.0).sum() >= 2  # divergent sets (det K < 0)
+    assert np.isfinite(got).sum() >= 50
+    v_max = 90.0
+    short = br.critical_speeds(sets, v_max=v_max)
+    assert_bitwise_equal(short, np.array([br.critical_speed(p, v_max) for p in sets]))
+    assert np.isinf(short).sum() > np.isinf(got).sum()
+
+
+def test_critical_speeds_of_window_sets_and_iterables() -> None:
+    sets = [BogieParams(**WINDOW_SET), BogieParams(**NARROW_SET), BogieParams()]
+    got = br.critical_speeds(iter(sets))
+    assert_bitwise_equal(got, np.array([br.critical_speed(p) for p in sets]))
+    assert_bitwise_equal(got, np.array([br.stability_intervals(p)[0][0] for p in sets]))
+    as_dicts = br.critical_speeds([p.to_dict() for p in sets])  # type: ignore[misc]
+    assert_bitwise_equal(as_dicts, got)
+
+
+def test_critical_speeds_of_empty_list() -> None:
+    out = br.critical_speeds([])
+    assert isinstance(out, np.ndarray)
+    assert out.shape == (0,) and out.dtype == np.float64
+
+
+# ---------------------------------------------------------------------------------------
+# 4. Independence of the thread count and of the chunks
+# ---------------------------------------------------------------------------------------
+
+THREAD_MAP_SCRIPT = textwrap.dedent(
+    """
+    import re, sys
+    import numpy as np
+    import bogie_rs as br
+
+    def threads() -> int:
+        with open("/proc/self/status") as fh:
+            return int(re.search(r"Threads:\\s+(\\d+)", fh.read()).group(1))
+
+    before = threads()
+    m = br.stability_map(br.BogieParams(), "k_x", np.geomspace(1e4, 1e8, 30),
+                         "k_y", np.geomspace(1e4, 1e8, 30), progress=False)
+    np.save(sys.argv[1], m.vcr)
+    print(threads() - before)
+    """
+)
+
+
+def thread_map_in_process() -> np.ndarray:
+    x = np.geomspace(1e4, 1e8, 30)
+    return br.stability_map(BogieParams(), "k_x", x, "k_y", x, progress=False).vcr
+
+
+def test_map_is_independent_of_the_thread_count(tmp_path: Path) -> None:
+    in_process = thread_map_in_process()
+    assert np.isinf(in_process).any() and (in_process == 0.0).any()
+    new_threads = {}
+    for n in (1, 4):
+        env = {**os.environ, "RAYON_NUM_THREADS": str(n)}
+        out = tmp_path / f"vcr_{n}.npy"
+        done = subprocess.run(
+            [sys.executable, "-c", THREAD_MAP_SCRIPT, str(out)],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
+        assert done.returncode == 0, done.stderr
+        new_threads[n] = int(done.stdout.strip().splitlines()[-1])
+        assert_bitwise_equal(np.load(out), in_process)
+    # the setting took effect: more worker threads with 4 than with 1
+    assert new_threads[4] > new_threads[1], new_threads
+
+
+def test_map_prefix_is_independent_of_the_total_size() -> None:
+    p = BogieParams()
+    ky = np.geomspace(1e4, 1e8, 1000)
+    long = br.critical_speed_grid(p, {"k_y": ky})
+    short = br.critical_speed_grid(p, {"k_y": ky[:300]})
+    assert_bitwise_equal(short, long[:300])
+    assert_bitwise_equal(br.critical_speed_grid(p, {"k_y": ky[700:]}), long[700:])
+    # the long grid spans several chunks (the first is 256 points)
+    assert long.shape == (1000,) and len(np.unique(long)) > 500
+    # 2-D: fewer rows (a flat prefix) and fewer columns (a different flat layout)
+    kx = np.geomspace(1e5, 1e7, 20)
+    big = br.stability_map(p, "k_x", kx, "k_y", ky[::20]).vcr  # 20 x 50
+    assert_bitwise_equal(br.stability_map(p, "k_x", kx[:7], "k_y", ky[::20]).vcr, big[:7])
+    assert_bitwise_equal(br.stability_map(p, "k_x", kx, "k_y", ky[:260:20]).vcr, big[:, :13])
+
+
+GridFunction = Callable[..., np.ndarray]
+
+
+@pytest.mark.parametrize("target_seconds", [1e-12, 1e3])
+def test_chunks_cover_the_grid_once_and_do_not_change_results(
+    monkeypatch: pytest.MonkeyPatch, target_seconds: float
+) -> None:
+    """Tiny chunk targets (64-point chunks) and huge ones give the one-call result."""
+    p = BogieParams()
+    ky, delta0 = np.geomspace(1e4, 1e8, 70), np.linspace(0.01, 0.4, 11)
+    original: GridFunction = maps._core.grid_critical_speeds  # type: ignore[attr-defined]
+    whole = original(
+        p.to_array(),
+        [BogieParams.names().index("k_y"), BogieParams.names().index("delta0")],
+        [ky, delta0],
+        0,
+        770,
+        DEFAULT_V_MAX,
+        "simplified",
+        "exact",
+    )
+    calls: list[tuple[int, int]] = []
+
+    def recording(*args: object) -> np.ndarray:
+        calls.append((int(args[3]), int(args[4])))  # type: ignore[call-overload]
+        return original(*args)
+
+    monkeypatch.setattr(maps._core, "grid_critical_speeds", recording)
+    monkeypatch.setattr(maps, "_TARGET_CHUNK_SECONDS", target_seconds)
+    grid = br.critical_speed_grid(p, {"k_y": ky, "delta0": delta0}, progress=False)
+    assert_bitwise_equal(grid, np.asarray(whole).reshape(70, 11))
+    assert calls[0] == (0, 256)
+    assert [a for a, _ in calls[1:]] == [b for _, b in calls[:-1]], calls  # contiguous
+    assert calls[-1][1] == 770
+    if target_seconds < 1.0:
+        assert [b - a for a, b in calls] == [256, 64, 64, 64, 64, 64, 64, 64, 64, 2], calls
+    else:
+        assert calls == [(0, 256), (256, 770)], calls
+
+
+# ---------------------------------------------------------------------------------------
+# 5. Files
+# ---------------------------------------------------------------------------------------
+
+
+def map_with_both_ends() -> br.StabilityMap:
+    x_name, x, y_name, y = FIGURE_MAPS[2]
+    p = BogieParams().replace(c_x=2e4)
+    return br.stability_map(p, x_name, x, y_name, y, v_max=250.0)
+
+
+@pytest.mark.parametrize("as_str", [False, True])
+def test_save_npz_round_trips(tmp_path: Path, as_str: bool) -> None:
+    m = map_with_both_ends()
+    assert np.isinf(m.vcr).any() and (m.vcr == 0.0).any()
+    path = tmp_path / "map.npz"
+    m.save(str(path) if as_str else path)
+    with np.load(path) as data:
+        assert_bitwise_equal(data["x"], m.x)
+        assert_bitwise_equal(data["y"], m.y)
+        assert_bitwise_equal(data["vcr"], m.vcr)
+        assert str(data["x_name"]) == "k_x" and str(data["y_name"]) == "k_y"
+        assert float(data["v_max"]) == 250.0
+        assert str(data["contact"]) == "simplified" and str(data["hertz"]) == "exact"
+        assert_bitwise_equal(data["params"], m.params.to_array())
+        loaded = BogieParams(**dict(zip(BogieParams.names(), data["params"].tolist(), strict=True)))
+    assert loaded == m.params and loaded.c_x == 2e4
+
+
+def test_save_csv_round_trips(tmp_path: Path) -> None:
+    m = map_with_both_ends()
+    path = tmp_path / "map.csv"
+    m.save(path)
+    lines = path.read_text().splitlines()
+    assert lines[0] == "k_x,k_y,vcr_m_s"
+    assert len(lines) == 1 + m.vcr.size
+    assert any(line.endswith(",inf") for line in lines)
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    assert data.shape == (m.vcr.size, 3)
+    xx, yy = np.meshgrid(m.x, m.y, indexing="ij")
+    assert_bitwise_equal(data[:, 0], xx.ravel())
+    assert_bitwise_equal(data[:, 1], yy.ravel())
+    assert_bitwise_equal(data[:, 2].reshape(m.vcr.shape), m.vcr)
+    named = np.genfromtxt(path, delimiter=",", names=True)
+    assert named.dtype.names == ("k_x", "k_y", "vcr_m_s")
+    assert_bitwise_equal(named["vcr_m_s"], m.vcr.ravel())
+
+
+@pytest.mark.parametrize("name", ["map.txt", "map", "map.npy"])
+def test_save_with_unknown_suffix_is_a_value_error(tmp_path: Path, name: str) -> None:
+    m = br.stability_map(BogieParams(), "k_x", [5e5], "k_y", [5e5])
+    with pytest.raises(ValueError, match=r"\.npz or \.csv"):
+        m.save(tmp_path / name)
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------------------------------
+# 6. Bad input
+# ---------------------------------------------------------------------------------------
+
+GOOD = np.geomspace(1e5, 1e7, 3)
+
+
+@pytest.mark.parametrize(
+    ("x_name", "y_name", "bad"), [("k_z", "k_y", "k_z"), ("k_x", "massf", "massf")]
+)
+def test_unknown_parameter_name_is_named(x_name: str, y_name: str, bad: str) -> None:
+    with pytest.raises(ValueError, match=f"unknown parameter.*'{bad}'"):
+        br.stability_map(BogieParams(), x_name, GOOD, y_name, GOOD)
+    with pytest.raises(ValueError, match=f"'{bad}'"):
+        br.critical_speed_grid(BogieParams(), {bad: GOOD})
+
+
+def test_same_parameter_twice_is_a_value_error() -> None:
+    with pytest.raises(ValueError, match="k_x"):
+        br.stability_map(BogieParams(), "k_x", GOOD, "k_x", GOOD[::-1])
+
+
+@pytest.mark.parametrize(
+    "values",
+    [[], np.empty(0), np.ones((2, 2)), 5e5, [[1e5, 2e5]]],
+    ids=["empty-list", "empty-array", "2-D", "scalar", "nested"],
+)
+@pytest.mark.parametrize("axis", ["x", "y"])
+def test_empty_or_multidimensional_values_are_value_errors(values: object, axis: str) -> None:
+    x, y = (values, GOOD) if axis == "x" else (GOOD, values)
+    name = "k_x" if axis == "x" else "k_y"
+    with pytest.raises(ValueError, match=f"{axis}_values for {name} must be a non-empty 1-D"):
+        br.stability_map(BogieParams(), "k_x", x, "k_y", y)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=f"values for {name} must be a non-empty 1-D"):
+        br.critical_speed_grid(BogieParams(), {"k_x": GOOD, "k_y": GOOD, name: values})  # type: ignore[dict-item]
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_values_are_value_errors(bad: float) -> None:
+    with pytest.raises(ValueError, match=r"y_values\[1\].*k_y.*not finite"):
+        br.stability_map(BogieParams(), "k_x", GOOD, "k_y", [1e5, bad, 1e6])
+    with pytest.raises(ValueError, match="not finite"):
+        br.critical_speed_grid(BogieParams(), {"Q": [6e4, 7e4, bad]})
+
+
+@pytest.mark.parametrize(
+    ("name", "bad"),
+    [("m_f", -1500.0), ("m_r", 0.0), ("I_f", -1.0), ("k_x", -1.0), ("s", 0.0), ("nu", 0.5)],
+)
+def test_values_violating_the_constraint_name_the_parameter(name: str, bad: float) -> None:
+    value = getattr(BogieParams(), name)
+    with pytest.raises(ValueError, match=f"parameter {name} = "):
+        br.stability_map(BogieParams(), "delta0", [0.1, 0.2], name, [value, bad])
+    with pytest.raises(ValueError, match=f"parameter {name} = "):
+        br.critical_speed_grid(BogieParams(), {name: [bad, value], "Q": [6e4]})
+
+
+@pytest.mark.parametrize("v_max", [0.0, -10.0, math.nan, math.inf])
+def test_bad_v_max_is_a_value_error(v_max: float) -> None:
+    with pytest.raises(ValueError, match="v_max"):
+        br.stability_map(BogieParams(), "k_x", GOOD, "k_y", GOOD, v_max=v_max)
+    with pytest.raises(ValueError, match="v_max"):
+        br.critical_speed_grid(BogieParams(), {"k_x": GOOD}, v_max=v_max)
+    with pytest.raises(ValueError, match="v_max"):
+        br.critical_speeds([BogieParams()], v_max=v_max)
+    with pytest.raises(ValueError, match="v_max"):
+        br.critical_speeds([], v_max=v_max)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [
+        ({"contact": "kalkr"}, "contact"),
+        ({"contact": "Kalker"}, "contact"),
+        ({"hertz": "approx"}, "hertz"),
+        ({"contact": "kalker", "hertz": "shabanna"}, "hertz"),
+    ],
+)
+def test_unknown_contact_or_hertz_is_a_value_error(kwargs: dict[str, str], word: str) -> None:
+    with pytest.raises(ValueError, match=word):
+        br.stability_map(BogieParams(), "k_x", GOOD, "k_y", GOOD, **kwargs)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=word):
+        br.critical_speed_grid(BogieParams(), {"k_x": GOOD}, **kwargs)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match=word):
+        br.critical_speeds([BogieParams()], **kwargs)  # type: ignore[arg-type]
+
+
+def test_empty_axes_and_bad_sets() -> None:
+    with pytest.raises(ValueError, match="axes"):
+        br.critical_speed_grid(BogieParams(), {})
+    with pytest.raises(TypeError, match="params"):
+        br.stability_map("default", "k_x", GOOD, "k_y", GOOD)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="params"):
+        br.critical_speeds([BogieParams(), "default"])  # type: ignore[list-item]
+
+
+def test_map_axes_do_not_alias_the_input() -> None:
+    x = np.geomspace(1e5, 1e7, 3)
+    y = np.geomspace(1e5, 1e7, 2)
+    m = br.stability_map(BogieParams(), "k_x", x, "k_y", y)
+    saved = m.x.copy()
+    x *= 2.0
+    assert_bitwise_equal(m.x, saved)
+
+
+# ---------------------------------------------------------------------------------------
+# 7. Progress bars and the Kalker contact
+# ---------------------------------------------------------------------------------------
+
+
+class FakeBar:
+    instances: list[FakeBar] = []  # noqa: RUF012 - a test double's registry
+
+    def __init__(self, total: int, desc: str, unit: str, leave: bool) -> None:
+        self.total, self.desc, self.n, self.closed = total, desc, 0, False
+        FakeBar.instances.append(self)
+
+    def update(self, n: int) -> None:
+        assert not self.closed
+        self.n += n
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def install_fake_tqdm(monkeypatch: pytest.MonkeyPatch) -> None:
+    FakeBar.instances = []
+    package = types.ModuleType("tqdm")
+    auto = types.ModuleType("tqdm.auto")
+    auto.tqdm = FakeBar  # type: ignore[attr-defined]
+    package.auto = auto  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "tqdm", package)
+    monkeypatch.setitem(sys.modules, "tqdm.auto", auto)
+
+
+def progress_map(progress: bool | None) -> np.ndarray:
+    x = np.geomspace(1e4, 1e8, 20)
+    return br.stability_map(BogieParams(), "k_x", x, "k_y", x[:15], progress=progress).vcr
+
+
+def test_progress_without_tqdm_is_silent(
+    monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture[str]
+) -> None:
+    expected = progress_map(False)
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # "import tqdm" raises ImportError
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
+    for progress in (True, None, False):
+        assert_bitwise_equal(progress_map(progress), expected)
+        grid = br.critical_speed_grid(BogieParams(), {"k_y": [1e5, 2e5]}, progress=progress)
+        assert grid.shape == (2,)
+        sets = br.critical_speeds([BogieParams()] * 3, progress=progress)
+        assert_bitwise_equal(sets, np.full(3, br.critical_speed(BogieParams())))
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_progress_bar_with_tqdm(monkeypatch: pytest.MonkeyPatch) -> None:
+    expected = progress_map(False)
+    install_fake_tqdm(monkeypatch)
+    monkeypatch.setattr(maps, "_TARGET_CHUNK_SECONDS", 1e-12)  # several chunks
+    assert_bitwise_equal(progress_map(False), expected)
+    assert FakeBar.instances == []
+    assert_bitwise_equal(progress_map(None), expected)  # fast: no bar
+    assert FakeBar.instances == []
+    assert_bitwise_equal(progress_map(True), expected)
+    assert len(FakeBar.instances) == 1
+    bar = FakeBar.instances[0]
+    assert (bar.total, bar.n, bar.closed) == (300, 300, True)
+    br.critical_speeds([BogieParams()] * 5, progress=True)
+    assert len(FakeBar.instances) == 2
+    assert (FakeBar.instances[1].total, FakeBar.instances[1].n) == (5, 5)
+
+
+@pytest.mark.parametrize("fast_readings", [0, 4])
+def test_automatic_progress_bar_for_slow_maps(
+    monkeypatch: pytest.MonkeyPatch, fast_readings: int
+) -> None:
+    """progress=None shows the bar once the remaining time is estimated above 1 s: from the
+    first chunk, or (clock fast for the first chunk, slow afterwards) from a later one; the
+    bar then still counts every point once."""
+    p = BogieParams()
+    ky = np.geomspace(1e4, 1e8, 1000)
+    expected = br.critical_speed_grid(p, {"k_y": ky}, progress=False)
+    install_fake_tqdm(monkeypatch)
+    monkeypatch.setattr(maps, "_TARGET_CHUNK_SECONDS", 1e-12)  # 256, then 64-point chunks
+    calls = [0]
+
+    def perf_counter() -> float:  # increasing: by 1 ms for the first readings, then 10 s
+        calls[0] += 1
+        n = calls[0]
+        return 1e-3 * (n // 2) if n <= fast_readings else 10.0 * n
+
+    monkeypatch.setattr(maps, "time", types.SimpleNamespace(perf_counter=perf_counter))
+    assert_bitwise_equal(br.critical_speed_grid(p, {"k_y": ky}, progress=None), expected)
+    assert len(FakeBar.instances) == 1
+    bar = FakeBar.instances[0]
+    assert (bar.total, bar.n, bar.closed) == (1000, 1000, True)
+    assert calls[0] > 12  # 11 chunks were timed
+
+
+@pytest.mark.parametrize("hertz", ["exact", "shabana"])
+def test_kalker_map_equals_pointwise(hertz: str) -> None:
+    p = BogieParams()
+    q_values, delta0 = np.geomspace(2e4, 2e5, 4), np.linspace(0.02, 0.4, 3)
+    m = br.stability_map(p, "Q", q_values, "delta0", delta0, contact="kalker", hertz=hertz)
+    assert (m.contact, m.hertz) == ("kalker", hertz)
+    expected = pointwise_map(p, "Q", q_values, "delta0", delta0, contact="kalker", hertz=hertz)
+    assert_bitwise_equal(m.vcr, expected)
+    # the contact law is passed on: the simplified map differs
+    simplified = br.stability_map(p, "Q", q_values, "delta0", delta0)
+    assert np.all(bits(simplified.vcr) != bits(m.vcr))
+    sets = [p.replace(Q=v, delta0=d) for v in q_values for d in delta0]
+    got = br.critical_speeds(sets, contact="kalker", hertz=hertz)
+    assert_bitwise_equal(got, expected.ravel())
+
+
+def test_kalker_hertz_methods_differ() -> None:
+    p = BogieParams()
+    axes = {"E": [1.5e11, 2.1e11], "rail_head_radius": [0.2, 0.3, 0.5]}
+    exact = br.critical_speed_grid(p, axes, contact="kalker", hertz="exact")
+    shabana = br.critical_speed_grid(p, axes, contact="kalker", hertz="shabana")
+    assert np.all(exact != shabana)
+    for i, e in enumerate(axes["E"]):
+        for j, r in enumerate(axes["rail_head_radius"]):
+            q = p.replace(E=e, rail_head_radius=r)
+            assert bits(exact[i, j]) == bits(br.critical_speed(q, contact="kalker"))
+            assert bits(shabana[i, j]) == bits(
+                br.critical_speed(q, contact="kalker", hertz="shabana")
+            )
+
+
+# ---------------------------------------------------------------------------------------
+# 8. Concurrency
+# ---------------------------------------------------------------------------------------
+
+CONCURRENT_JOBS: list[tuple[str, np.ndarray, str, np.ndarray, str]] = [
+    ("k_x", np.geomspace(1e4, 1e8, 25), "k_y", np.geomspace(1e4, 1e8, 24), "simplified"),
+    ("m_f", np.geomspace(300.0, 8000.0, 20), "m_r", np.geomspace(300.0, 8000.0, 21), "simplified"),
+    ("k_s", WINDOW_KS, "r0", WINDOW_R0, "simplified"),
+    ("Q", np.geomspace(2e4, 2e5, 12), "delta0", np.linspace(0.02, 0.4, 10), "kalker"),
+]
+
+
+def run_job(job: tuple[str, np.ndarray, str, np.ndarray, str]) -> np.ndarray:
+    x_name, x, y_name, y, contact = job
+    base = BogieParams(**WINDOW_SET) if x_name == "k_s" else BogieParams()
+    return br.stability_map(base, x_name, x, y_name, y, contact=contact, progress=False).vcr
+
+
+def test_concurrent_maps_equal_serial_maps() -> None:
+    serial = [run_job(job) for job in CONCURRENT_JOBS]
+    results: list[list[np.ndarray]] = [[] for _ in CONCURRENT_JOBS]
+    errors: list[BaseException] = []
+    barrier = threading.Barrier(len(CONCURRENT_JOBS))
+
+    def worker(k: int) -> None:
+        try:
+            barrier.wait(timeout=30)
+            for _ in range(3):
+                results[k].append(run_job(CONCURRENT_JOBS[k]))
+                # also the same map as another thread at the same time
+                results[k].append(run_job(CONCURRENT_JOBS[0]))
+        except BaseException as exc:  # reported below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(CONCURRENT_JOBS))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=120)
+    assert not any(t.is_alive() for t in threads)
+    assert not errors, errors
+    for k, got in enumerate(results):
+        assert len(got) == 6
+        for n, vcr in enumerate(got):
+            assert_bitwise_equal(vcr, serial[k] if n % 2 == 0 else serial[0])
