@@ -5,6 +5,10 @@ pencil, polished to rounding), computed in Rust in parallel with the GIL release
 grid is worked through in chunks: memory is the output alone, Ctrl-C stops between
 chunks, and a progress bar (``tqdm``, if installed) appears for maps that take more than a
 second. Results are bitwise identical for any number of threads and any chunk size.
+
+Beyond one machine: pass a ``dask.distributed.Client`` as ``client=`` (the optional
+``dask`` extra) and the chunks run on its workers, which need bogie_rs installed; the
+result is bitwise the same as the local one.
 """
 
 from __future__ import annotations
@@ -59,6 +63,45 @@ def _progress_bar(total: int, enabled: bool | None, label: str) -> Callable[[int
     return update
 
 
+def _grid_chunk(
+    base: np.ndarray,
+    indices: list[int],
+    values: list[np.ndarray],
+    start: int,
+    stop: int,
+    v_max: float,
+    contact: str,
+    hertz: str,
+) -> np.ndarray:
+    """One chunk of a grid: a plain function of arrays, so that dask can ship it."""
+    return _core.grid_critical_speeds(base, indices, values, start, stop, v_max, contact, hertz)
+
+
+def _sets_chunk(table: np.ndarray, v_max: float, contact: str, hertz: str) -> np.ndarray:
+    """One chunk of parameter sets (rows of ``table``)."""
+    return _core.critical_speeds(table, v_max, contact, hertz)
+
+
+def _on_cluster(client: object, calls: list[tuple[Callable[..., np.ndarray], tuple]]) -> np.ndarray:
+    """Runs the chunk calls on a dask.distributed client; results in call order."""
+    submit = getattr(client, "submit", None)
+    gather = getattr(client, "gather", None)
+    if submit is None or gather is None:
+        raise TypeError(f"client must be a dask.distributed.Client, got {type(client).__name__}")
+    futures = [submit(fn, *args, pure=False) for fn, args in calls]
+    parts = gather(futures)
+    return np.concatenate([np.asarray(p, dtype=np.float64) for p in parts])
+
+
+def _cluster_chunks(total: int, client: object) -> list[tuple[int, int]]:
+    try:
+        workers = max(1, len(client.scheduler_info()["workers"]))  # type: ignore[attr-defined]
+    except Exception:
+        workers = 1
+    size = int(min(max(256, math.ceil(total / (4 * workers))), 1 << 16))
+    return [(a, min(total, a + size)) for a in range(0, total, size)]
+
+
 def critical_speed_grid(
     params: BogieParams,
     axes: Mapping[str, Sequence[float] | np.ndarray],
@@ -67,6 +110,7 @@ def critical_speed_grid(
     contact: str = "simplified",
     hertz: str = "exact",
     progress: bool | None = None,
+    client: object | None = None,
 ) -> np.ndarray:
     """Critical speeds over an N-dimensional grid of parameters.
 
@@ -83,6 +127,8 @@ def critical_speed_grid(
     progress : bool or None
         ``True``/``False`` force the progress bar on/off; ``None`` shows it when the grid
         will take more than a second (and ``tqdm`` is installed).
+    client : dask.distributed.Client, optional
+        Run the chunks on this cluster instead of locally (bitwise the same result).
 
     Returns
     -------
@@ -103,12 +149,16 @@ def critical_speed_grid(
     shape = tuple(len(v) for v in values)
     total = math.prod(shape)
     base = p.to_array()
+    if client is not None:
+        calls = [
+            (_grid_chunk, (base, indices, values, a, b, v_max, contact, hertz))
+            for a, b in _cluster_chunks(total, client)
+        ]
+        return _on_cluster(client, calls).reshape(shape)
     out = np.empty(total, dtype=np.float64)
 
     def run(start: int, stop: int) -> None:
-        out[start:stop] = _core.grid_critical_speeds(
-            base, indices, values, start, stop, v_max, contact, hertz
-        )
+        out[start:stop] = _grid_chunk(base, indices, values, start, stop, v_max, contact, hertz)
 
     _in_chunks(total, run, progress, "stability map")
     return out.reshape(shape)
@@ -147,11 +197,13 @@ def critical_speeds(
     contact: str = "simplified",
     hertz: str = "exact",
     progress: bool | None = None,
+    client: object | None = None,
 ) -> np.ndarray:
     """Critical speeds of many parameter sets (Monte Carlo, optimisers), in parallel.
 
     Returns a float64 array of the sets' V_cr in m/s, in input order (``inf`` / ``0.0`` at
-    the ends, as :func:`bogie_rs.critical_speed`).
+    the ends, as :func:`bogie_rs.critical_speed`). ``client``: a dask.distributed client
+    to run the chunks on (bitwise the same result).
     """
     rows = [_checks.params(s).to_array() for s in sets]
     contact, hertz = _checks.contact_law(contact, hertz)
@@ -159,10 +211,16 @@ def critical_speeds(
     if not rows:
         return np.empty(0)
     table = np.ascontiguousarray(np.stack(rows))
+    if client is not None:
+        calls = [
+            (_sets_chunk, (table[a:b], v_max, contact, hertz))
+            for a, b in _cluster_chunks(len(rows), client)
+        ]
+        return _on_cluster(client, calls)
     out = np.empty(len(rows))
 
     def run(start: int, stop: int) -> None:
-        out[start:stop] = _core.critical_speeds(table[start:stop], v_max, contact, hertz)
+        out[start:stop] = _sets_chunk(table[start:stop], v_max, contact, hertz)
 
     _in_chunks(len(rows), run, progress, "critical speeds")
     return out
@@ -229,6 +287,7 @@ def stability_map(
     contact: str = "simplified",
     hertz: str = "exact",
     progress: bool | None = None,
+    client: object | None = None,
 ) -> StabilityMap:
     """The critical speed over a grid of two parameters of ``params``.
 
@@ -246,6 +305,8 @@ def stability_map(
         Creep law, as in :func:`bogie_rs.critical_speed`.
     progress : bool or None
         Progress bar on/off/automatic (see :func:`critical_speed_grid`).
+    client : dask.distributed.Client, optional
+        Run on this cluster (see :func:`critical_speed_grid`).
 
     Returns
     -------
@@ -266,6 +327,12 @@ def stability_map(
     _, y = _axis(y_name, y_values, "y_values")
     p = _checks.params(params)
     vcr = critical_speed_grid(
-        p, {x_name: x, y_name: y}, v_max=v_max, contact=contact, hertz=hertz, progress=progress
+        p,
+        {x_name: x, y_name: y},
+        v_max=v_max,
+        contact=contact,
+        hertz=hertz,
+        progress=progress,
+        client=client,
     )
     return StabilityMap(x_name, x, y_name, y, vcr, float(v_max), contact, hertz, p)

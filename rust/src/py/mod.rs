@@ -24,14 +24,9 @@ use crate::params::{BogieParams, PARAMS};
 use crate::sweep::{self as sweeps, check_speed, eigenvalues_over_speed, ParamGrid};
 
 fn params_from(array: &PyReadonlyArray1<'_, f64>) -> Result<BogieParams> {
-    let values = array.as_slice().map_err(|_| {
-        BogieError::argument(
-            "params",
-            "a non-contiguous array",
-            "a contiguous float64 array",
-        )
-    })?;
-    BogieParams::from_slice(values)
+    // Any memory layout is accepted (arrays arriving through pickling may be strided).
+    let values: Vec<f64> = array.as_array().iter().copied().collect();
+    BogieParams::from_slice(&values)
 }
 
 /// The split state matrix for the parameters and the contact law named from Python.
