@@ -25,14 +25,56 @@ pub fn max_iterations_per_eigenvalue(n: usize) -> usize {
 }
 const MAX_BALANCE_SWEEPS: usize = 100;
 
-#[inline]
+#[inline(always)]
 fn at(a: &[f64], n: usize, i: usize, j: usize) -> f64 {
     a[i * n + j]
+}
+
+/// The matrix order, either a compile-time constant (so that the common sizes 8, 16 and
+/// 28 get code specialised for them) or a run-time value.
+trait Order: Copy {
+    fn get(self) -> usize;
+}
+
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize>;
+impl<const N: usize> Order for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Dynamic(usize);
+impl Order for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
+/// Calls `$f` with the order as a constant for the specialised sizes.
+macro_rules! dispatch {
+    ($n:expr, $f:ident ( $($arg:expr),* )) => {
+        match $n {
+            8 => $f($($arg,)* Fixed::<8>),
+            16 => $f($($arg,)* Fixed::<16>),
+            28 => $f($($arg,)* Fixed::<28>),
+            other => $f($($arg,)* Dynamic(other)),
+        }
+    };
 }
 
 /// Balances the row-major `n x n` matrix in place by a diagonal similarity of powers of
 /// two, at most `MAX_BALANCE_SWEEPS` sweeps. The eigenvalues do not change.
 pub fn balance(a: &mut [f64], n: usize) {
+    dispatch!(n, balance_g(a))
+}
+
+#[inline(always)]
+fn balance_g(a: &mut [f64], order: impl Order) {
+    let n = order.get();
     for _ in 0..MAX_BALANCE_SWEEPS {
         let mut converged = true;
         for i in 0..n {
@@ -76,7 +118,20 @@ pub fn balance(a: &mut [f64], n: usize) {
 /// Reduces the row-major matrix to upper Hessenberg form in place (Householder
 /// similarity transformations); entries below the subdiagonal are set to zero.
 pub fn hessenberg(a: &mut [f64], n: usize) {
-    let mut v = vec![0.0; n];
+    dispatch!(n, hessenberg_g(a))
+}
+
+#[inline(always)]
+fn hessenberg_g(a: &mut [f64], order: impl Order) {
+    let n = order.get();
+    let mut v = [0.0; 64];
+    let mut heap = Vec::new();
+    let v: &mut [f64] = if n <= 64 {
+        &mut v[..n]
+    } else {
+        heap.resize(n, 0.0);
+        &mut heap
+    };
     for k in 0..n.saturating_sub(2) {
         // Reflector that zeroes a[k+2.., k].
         let mut alpha = 0.0;
@@ -140,6 +195,13 @@ pub fn hessenberg_eigenvalues_capped(
     n: usize,
     cap: usize,
 ) -> Result<Vec<Complex64>> {
+    dispatch!(n, hqr_g(h, cap))
+}
+
+#[inline(always)]
+fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>> {
+    let n = order.get();
+    assert_eq!(h.len(), n * n, "a row-major n x n matrix");
     let mut out = Vec::with_capacity(n);
     if n == 0 {
         return Ok(out);
