@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import VARIED_PARAMETERS, random_param_sets
+from param_sets import NARROW_SET, WINDOW_SET
 
 import bogie_rs as br
 from bogie_rs import BogieParams, maps
@@ -28,32 +29,6 @@ REL_TOL = 1e-9
 COARSE_GRID = 600  # reference grid spacing 0.5 m/s up to 300 m/s
 FINE_GRID = 12000  # used only when the coarse grid sees a different number of intervals
 
-# From tests/test_stability.py: unstable in a window about (85.87, 102.91) m/s, stable
-# again above it and unstable again from about 153.20 m/s.
-WINDOW_SET: dict[str, float] = {
-    "m_f": 6240.0,
-    "m_r": 975.0,
-    "I_f": 1460.0,
-    "I_r": 1220.0,
-    "k_x": 142000.0,
-    "k_y": 647000.0,
-    "c_x": 2570.0,
-    "c_y": 9580.0,
-    "k_s": 559000.0,
-    "c_s": 38800.0,
-    "K_b": 192000.0,
-    "s": 0.387,
-    "s_a": 1.46,
-    "l": 1.41,
-    "r0": 0.523,
-    "delta0": 0.072,
-    "Q": 106000.0,
-    "mu_x": 54.9,
-    "mu_y": 158.0,
-}
-
-# From tests/test_stability.py: a window about (94.271, 94.556) m/s, 0.3 % wide.
-NARROW_SET: dict[str, float] = {**WINDOW_SET, "k_s": 419000.0, "r0": 0.533, "m_f": 6044.0}
 
 # Around WINDOW_SET the window closes along a line through the (k_s, r0) plane: on one
 # side V_cr is the window's onset (~80-91 m/s, ~4.4 Hz), on the other the onset of the

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from param_sets import WINDOW_SET
 
 from bogie_rs.reference import (
     creepages,
@@ -41,30 +42,6 @@ else:  # pragma: no cover
 SYMBOLS = "m_f m_r I_f I_r k_x k_y c_x c_y k_s c_s K_b s s_a l r0 delta0 Q mu_x mu_y".split()
 _PACKAGE_TOML = Path(__file__).resolve().parents[1] / "python/bogie_rs/data/default_bogie.toml"
 _SHARED_TOML = Path("/work/shared/data/default_bogie.toml")
-
-# A constructed set (3 significant digits) that is unstable in a window, stable
-# again above it and unstable again higher up: about (85.9, 102.9) and (153.2, ...)
-WINDOW_SET = {
-    "m_f": 6240.0,
-    "m_r": 975.0,
-    "I_f": 1460.0,
-    "I_r": 1220.0,
-    "k_x": 142000.0,
-    "k_y": 647000.0,
-    "c_x": 2570.0,
-    "c_y": 9580.0,
-    "k_s": 559000.0,
-    "c_s": 38800.0,
-    "K_b": 192000.0,
-    "s": 0.387,
-    "s_a": 1.46,
-    "l": 1.41,
-    "r0": 0.523,
-    "delta0": 0.072,
-    "Q": 106000.0,
-    "mu_x": 54.9,
-    "mu_y": 158.0,
-}
 
 
 def default_values() -> dict[str, float]:

@@ -10,6 +10,7 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 from conftest import random_param_sets
+from param_sets import NARROW_SET, WINDOW_SET
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -22,34 +23,6 @@ REL_TOL = 1e-9
 COARSE_GRID = 600  # reference grid spacing 0.5 m/s up to 300 m/s
 FINE_GRID = 12000  # 0.025 m/s: used only when the coarse grid missed a narrow window
 
-# A constructed set (from tests/test_reference.py) that is unstable in a window, stable
-# again above it and unstable again higher up: about (85.87, 102.91) and (153.20, 300).
-WINDOW_SET: dict[str, float] = {
-    "m_f": 6240.0,
-    "m_r": 975.0,
-    "I_f": 1460.0,
-    "I_r": 1220.0,
-    "k_x": 142000.0,
-    "k_y": 647000.0,
-    "c_x": 2570.0,
-    "c_y": 9580.0,
-    "k_s": 559000.0,
-    "c_s": 38800.0,
-    "K_b": 192000.0,
-    "s": 0.387,
-    "s_a": 1.46,
-    "l": 1.41,
-    "r0": 0.523,
-    "delta0": 0.072,
-    "Q": 106000.0,
-    "mu_x": 54.9,
-    "mu_y": 158.0,
-}
-
-# WINDOW_SET with k_s, r0 and m_f moved towards the point where the window closes: the
-# window is about (94.271, 94.556) m/s, 0.3 % of its speed wide, and lies between two
-# points (94 and 95 m/s) of a 300-point reference grid up to 300 m/s.
-NARROW_SET: dict[str, float] = {**WINDOW_SET, "k_s": 419000.0, "r0": 0.533, "m_f": 6044.0}
 
 # A valid random set (seed 2, draw 149 of conftest.random_params) on which the core's
 # 28 x 28 eigenproblem fails; the reference finds one interval, about (272.22, 300).

@@ -368,6 +368,39 @@ impl Default for BogieParams {
     }
 }
 
+/// Seeded random inputs for the crate's tests.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::{BogieParams, N_PARAMS};
+
+    /// A uniform generator on [0, 1) (a 64-bit LCG): reproducible, dependency-free.
+    pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// `n` parameter sets: every model parameter of the default set (the first 19) times a
+    /// log-uniform factor in [1/4, 4]; the contact parameters stay.
+    pub fn random_sets(seed: u64, n: usize) -> Vec<BogieParams> {
+        let mut unif = uniform(seed);
+        let base = BogieParams::default().to_array();
+        (0..n)
+            .map(|_| {
+                let mut a: [f64; N_PARAMS] = base;
+                for x in a.iter_mut().take(19) {
+                    *x *= 4f64.powf(2.0 * unif() - 1.0);
+                }
+                BogieParams::from_array(&a)
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -537,6 +537,7 @@ pub fn critical_speed(sm: &StateMatrices, v_max: f64) -> Result<f64> {
 mod tests {
     use super::*;
     use crate::model::simplified_state_matrices;
+    use crate::params::testing::random_sets;
     use crate::params::BogieParams;
 
     #[test]
@@ -687,24 +688,7 @@ mod tests {
 
     #[test]
     fn random_sets_match_a_dense_sweep() {
-        let mut state = 987654321_u64;
-        let mut unif = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let base = BogieParams::default();
-        for _ in 0..25 {
-            let mut a = base.to_array();
-            for (i, x) in a.iter_mut().enumerate().take(19) {
-                // Log-uniform factor in [1/4, 4] on every model parameter.
-                let f = 4f64.powf(2.0 * unif() - 1.0);
-                if i != 12 {
-                    *x *= f;
-                }
-            }
-            let p = BogieParams::from_array(&a);
+        for p in random_sets(987654321, 25) {
             check_against_sweep(&p, 300.0, 600);
         }
     }
