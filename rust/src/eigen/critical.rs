@@ -608,21 +608,9 @@ mod tests {
 
     #[test]
     fn reduced_pencil_has_the_bialternate_roots() {
-        let mut state = 2468_u64;
-        let mut unif = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let base = BogieParams::default();
         let mut compared = 0;
-        for _ in 0..300 {
-            let mut a = base.to_array();
-            for x in a.iter_mut().take(19) {
-                *x *= 4f64.powf(2.0 * unif() - 1.0);
-            }
-            let sm = simplified_state_matrices(&BogieParams::from_array(&a));
+        for p in random_sets(2468, 300) {
+            let sm = simplified_state_matrices(&p);
             let full = bialternate_candidates(&sm, 300.0).unwrap();
             let Some(reduced) = reduced_candidates(&sm, 300.0).unwrap() else {
                 continue;
@@ -657,20 +645,8 @@ mod tests {
 
     #[test]
     fn first_crossing_equals_the_full_analysis_bitwise() {
-        let mut state = 1357_u64;
-        let mut unif = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let base = BogieParams::default();
-        for _ in 0..200 {
-            let mut a = base.to_array();
-            for x in a.iter_mut().take(19) {
-                *x *= 4f64.powf(2.0 * unif() - 1.0);
-            }
-            let sm = simplified_state_matrices(&BogieParams::from_array(&a));
+        for p in random_sets(1357, 200) {
+            let sm = simplified_state_matrices(&p);
             for v_max in [80.0, 300.0] {
                 let full = stability_analysis(&sm, v_max).unwrap().critical_speed();
                 assert_eq!(
