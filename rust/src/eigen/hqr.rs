@@ -124,13 +124,14 @@ pub fn hessenberg(a: &mut [f64], n: usize) {
 #[inline(always)]
 fn hessenberg_g(a: &mut [f64], order: impl Order) {
     let n = order.get();
-    let mut v = [0.0; 64];
-    let mut heap = Vec::new();
-    let v: &mut [f64] = if n <= 64 {
-        &mut v[..n]
+    let (mut v_stack, mut w_stack) = ([0.0; 64], [0.0; 64]);
+    let (mut v_heap, mut w_heap) = (Vec::new(), Vec::new());
+    let (v, w): (&mut [f64], &mut [f64]) = if n <= 64 {
+        (&mut v_stack[..n], &mut w_stack[..n])
     } else {
-        heap.resize(n, 0.0);
-        &mut heap
+        v_heap.resize(n, 0.0);
+        w_heap.resize(n, 0.0);
+        (&mut v_heap, &mut w_heap)
     };
     for k in 0..n.saturating_sub(2) {
         // Reflector that zeroes a[k+2.., k].
@@ -154,26 +155,29 @@ fn hessenberg_g(a: &mut [f64], order: impl Order) {
             continue;
         }
         let tau = 2.0 / vtv;
-        // A <- H A (rows k+1..n), all columns k..n
-        for j in k..n {
-            let mut dot = 0.0;
-            for i in (k + 1)..n {
-                dot += v[i] * at(a, n, i, j);
-            }
-            let f = tau * dot;
-            for i in (k + 1)..n {
-                a[i * n + j] -= f * v[i];
+        // A <- H A (rows k+1..n, columns k..n): w = v^T A row by row (contiguous in
+        // row-major storage), then A -= tau v w^T.
+        w[k..n].fill(0.0);
+        for i in (k + 1)..n {
+            let vi = v[i];
+            for (wj, aij) in w[k..n].iter_mut().zip(&a[i * n + k..i * n + n]) {
+                *wj += vi * aij;
             }
         }
-        // A <- A H (columns k+1..n), all rows
-        for i in 0..n {
-            let mut dot = 0.0;
-            for j in (k + 1)..n {
-                dot += at(a, n, i, j) * v[j];
+        for i in (k + 1)..n {
+            let f = tau * v[i];
+            for (aij, wj) in a[i * n + k..i * n + n].iter_mut().zip(&w[k..n]) {
+                *aij -= f * wj;
             }
+        }
+        // A <- A H (all rows, columns k+1..n)
+        let vk = &v[k + 1..n];
+        for row in a.chunks_exact_mut(n) {
+            let seg = &mut row[k + 1..n];
+            let dot: f64 = seg.iter().zip(vk).map(|(x, y)| x * y).sum();
             let f = tau * dot;
-            for j in (k + 1)..n {
-                a[i * n + j] -= f * v[j];
+            for (x, y) in seg.iter_mut().zip(vk) {
+                *x -= f * y;
             }
         }
         a[(k + 1) * n + k] = beta;
@@ -351,15 +355,28 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
                     let zz = r / s;
                     q /= p;
                     r /= p;
-                    // Row modification.
-                    for j in k..=nu {
-                        let mut pp = h[idx(k, j)] + q * h[idx(k + 1, j)];
-                        if k != nu - 1 {
-                            pp += r * h[idx(k + 2, j)];
-                            h[idx(k + 2, j)] -= pp * zz;
+                    // Row modification (rows k, k+1, k+2 over columns k..=nu, as slices so
+                    // that the loop runs without index checks).
+                    let (upper, lower) = h.split_at_mut((k + 1) * n);
+                    let row0 = &mut upper[k * n + k..k * n + nu + 1];
+                    let (middle, rest) = lower.split_at_mut(n);
+                    let row1 = &mut middle[k..=nu];
+                    if k != nu - 1 {
+                        let row2 = &mut rest[k..=nu];
+                        for ((a0, a1), a2) in
+                            row0.iter_mut().zip(row1.iter_mut()).zip(row2.iter_mut())
+                        {
+                            let pp = *a0 + q * *a1 + r * *a2;
+                            *a2 -= pp * zz;
+                            *a1 -= pp * yy;
+                            *a0 -= pp * xx;
                         }
-                        h[idx(k + 1, j)] -= pp * yy;
-                        h[idx(k, j)] -= pp * xx;
+                    } else {
+                        for (a0, a1) in row0.iter_mut().zip(row1.iter_mut()) {
+                            let pp = *a0 + q * *a1;
+                            *a1 -= pp * yy;
+                            *a0 -= pp * xx;
+                        }
                     }
                     // Column modification.
                     let imax = if nu < k + 3 { nu } else { k + 3 };
