@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import subprocess
 import sys
 import textwrap
 import threading
+import time
 import types
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -789,3 +791,28 @@ def test_concurrent_maps_equal_serial_maps() -> None:
         assert len(got) == 6
         for n, vcr in enumerate(got):
             assert_bitwise_equal(vcr, serial[k] if n % 2 == 0 else serial[0])
+
+
+def test_ctrl_c_stops_a_long_map_promptly(tmp_path: Path) -> None:
+    """SIGINT during a map that would take minutes ends it within about a second."""
+    script = (
+        "import numpy as np, bogie_rs as br\n"
+        "print('started', flush=True)\n"
+        "x = np.geomspace(1e5, 1e7, 2000)\n"
+        "try:\n"
+        "    br.stability_map(br.BogieParams(), 'k_x', x, 'k_y', x, progress=False)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, cwd=tmp_path
+    )
+    assert proc.stdout is not None
+    assert proc.stdout.readline().strip() == "started"
+    time.sleep(1.0)  # well inside the map (4 million points, minutes of work)
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=30)
+    elapsed = time.perf_counter() - sent
+    assert "interrupted" in out
+    assert elapsed < 2.0, f"took {elapsed:.2f} s to stop"
