@@ -139,7 +139,7 @@ fn pivots_regular(min: f64, max: f64, rel: f64) -> bool {
 /// so `det(F0 + u F1)` has degree <= 16: the 28 x 28 bialternate pencil's six roots at
 /// `V = 0` and the rest of its structure are removed, and its real roots are the same.
 /// Returns `None` when `K` is (numerically) singular; the caller then uses the 28 x 28 form.
-pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<([f64; 256], [f64; 256])> {
     let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
     let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
     let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
@@ -148,51 +148,134 @@ pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<(DMatrix<f64>, DMatrix<
     if !pivots_regular(piv.min(), piv.max(), 1e-10) {
         return None;
     }
-    let sym: Vec<(usize, usize)> = (0..4).flat_map(|i| (i..4).map(move |j| (i, j))).collect();
-    let anti: Vec<(usize, usize)> = (0..4)
-        .flat_map(|i| (i + 1..4).map(move |j| (i, j)))
-        .collect();
-    let basis = |col: usize| -> (Mat4, Mat4) {
-        let mut r = Mat4::zeros();
-        let mut s = Mat4::zeros();
-        if col < 10 {
-            let (i, j) = sym[col];
-            r[(i, j)] = 1.0;
-            r[(j, i)] = 1.0;
-        } else {
-            let (i, j) = anti[col - 10];
-            s[(i, j)] = 1.0;
-            s[(j, i)] = -1.0;
-        }
-        (r, s)
-    };
-    let pack = |sym_part: &Mat4, anti_part: &Mat4, out: &mut DMatrix<f64>, col: usize| {
-        for (row, &(i, j)) in sym.iter().enumerate() {
-            out[(row, col)] = sym_part[(i, j)];
-        }
-        for (row, &(i, j)) in anti.iter().enumerate() {
-            out[(10 + row, col)] = anti_part[(i, j)];
-        }
-    };
-    let mut f0 = DMatrix::zeros(16, 16);
-    let mut f1 = DMatrix::zeros(16, 16);
-    let kt = k.transpose();
+    let (mut f0, mut f1) = ([0.0; 256], [0.0; 256]);
+    // Row-major 16 x 16: rows are the equations (10 symmetric entries (p <= q), then 6
+    // antisymmetric ones (p < q)); columns the unknowns in the same order (R, then S).
+    // The basis matrices are R = e_i e_j^T + e_j e_i^T (one term if i = j) and
+    // S = e_i e_j^T - e_j e_i^T, so every product is a sum of outer products and each
+    // entry has a closed form.
     for col in 0..16 {
-        let (r, s) = basis(col);
-        // Terms without C, then the terms linear in C (for C0 into F0, for C1 into F1).
-        let sym_const = k * s - s * kt;
-        let anti_const = r * kt - k * r;
-        let sym_lin = |c: &Mat4| -(k * r * c.transpose()) - c * r * kt;
-        let anti_lin = |c: &Mat4| -(c * s) - s * c.transpose();
-        pack(
-            &(sym_const + sym_lin(&c0)),
-            &(anti_const + anti_lin(&c0)),
-            &mut f0,
-            col,
-        );
-        pack(&sym_lin(&c1), &anti_lin(&c1), &mut f1, col);
+        let (i, j) = if col < 10 { SYM[col] } else { ANTI[col - 10] };
+        let two = i != j;
+        for row in 0..16 {
+            let (p, q) = if row < 10 { SYM[row] } else { ANTI[row - 10] };
+            let (v0, v1) = if col < 10 {
+                // R column: E1 = -(K R C^T + C R K^T), E2 = R K^T - K R.
+                if row < 10 {
+                    let krc = |c: &Mat4| {
+                        k[(p, i)] * c[(q, j)]
+                            + c[(p, i)] * k[(q, j)]
+                            + if two {
+                                k[(p, j)] * c[(q, i)] + c[(p, j)] * k[(q, i)]
+                            } else {
+                                0.0
+                            }
+                    };
+                    (-krc(&c0), -krc(&c1))
+                } else {
+                    let delta = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
+                    let rkt =
+                        delta(p, i) * k[(q, j)] + if two { delta(p, j) * k[(q, i)] } else { 0.0 };
+                    let kr =
+                        k[(p, i)] * delta(q, j) + if two { k[(p, j)] * delta(q, i) } else { 0.0 };
+                    (rkt - kr, 0.0)
+                }
+            } else {
+                let delta = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
+                // S column: E1 = K S - S K^T, E2 = -(C S + S C^T).
+                let m_s = |m: &Mat4| m[(p, i)] * delta(q, j) - m[(p, j)] * delta(q, i);
+                let s_mt = |m: &Mat4| delta(p, i) * m[(q, j)] - delta(p, j) * m[(q, i)];
+                if row < 10 {
+                    (m_s(&k) - s_mt(&k), 0.0)
+                } else {
+                    (-(m_s(&c0) + s_mt(&c0)), -(m_s(&c1) + s_mt(&c1)))
+                }
+            };
+            f0[row * 16 + col] = v0;
+            f1[row * 16 + col] = v1;
+        }
     }
     Some((f0, f1))
+}
+
+/// Index pairs of the symmetric (p <= q) and antisymmetric (p < q) 4 x 4 entries.
+const SYM: [(usize, usize); 10] = [
+    (0, 0),
+    (0, 1),
+    (0, 2),
+    (0, 3),
+    (1, 1),
+    (1, 2),
+    (1, 3),
+    (2, 2),
+    (2, 3),
+    (3, 3),
+];
+const ANTI: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+
+/// Solves `A X = B` in place for a row-major `n x n` matrix `A` (destroyed) and an
+/// `n x n` right-hand side `B` (overwritten by X), Gaussian elimination with partial
+/// pivoting. Returns the smallest and largest pivot magnitudes (0 pivot: singular).
+fn lu_solve_square(a: &mut [f64], b: &mut [f64], n: usize) -> (f64, f64) {
+    let (mut pmin, mut pmax) = (f64::INFINITY, 0.0_f64);
+    for c in 0..n {
+        let (mut best, mut arg) = (-1.0, c);
+        for r in c..n {
+            let v = a[r * n + c].abs();
+            if v > best {
+                best = v;
+                arg = r;
+            }
+        }
+        pmin = pmin.min(best);
+        pmax = pmax.max(best);
+        if best == 0.0 {
+            return (0.0, pmax);
+        }
+        if arg != c {
+            for t in 0..n {
+                a.swap(c * n + t, arg * n + t);
+                b.swap(c * n + t, arg * n + t);
+            }
+        }
+        let inv = 1.0 / a[c * n + c];
+        for r in c + 1..n {
+            let f = a[r * n + c] * inv;
+            if f == 0.0 {
+                continue;
+            }
+            a[r * n + c] = 0.0;
+            let (upper, lower) = a.split_at_mut(r * n);
+            for (x, y) in lower[c + 1..n]
+                .iter_mut()
+                .zip(&upper[c * n + c + 1..c * n + n])
+            {
+                *x -= f * y;
+            }
+            let (bu, bl) = b.split_at_mut(r * n);
+            for (x, y) in bl[..n].iter_mut().zip(&bu[c * n..c * n + n]) {
+                *x -= f * y;
+            }
+        }
+    }
+    // Back substitution, row by row from the bottom.
+    for c in (0..n).rev() {
+        let inv = 1.0 / a[c * n + c];
+        for t in 0..n {
+            b[c * n + t] *= inv;
+        }
+        for r in 0..c {
+            let f = a[r * n + c];
+            if f == 0.0 {
+                continue;
+            }
+            let (upper, lower) = b.split_at_mut(c * n);
+            for (x, y) in upper[r * n..r * n + n].iter_mut().zip(&lower[..n]) {
+                *x -= f * y;
+            }
+        }
+    }
+    (pmin, pmax)
 }
 
 /// Real roots in `(0, v_max]` of the 16 x 16 pencil, or `None` if it cannot be used.
@@ -203,14 +286,17 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
     for frac in SHIFT_FRACTIONS {
         let v0 = frac * v_max;
         let u0 = 1.0 / v0;
-        let b = &f0 + &f1 * u0;
-        let lu = b.lu();
-        let piv = lu.u().diagonal().map(f64::abs);
-        if !pivots_regular(piv.min(), piv.max(), 1e-12) {
+        // N = (F0 + u0 F1)^-1 F1, row-major.
+        let mut b = [0.0; 256];
+        for (x, (a0, a1)) in b.iter_mut().zip(f0.iter().zip(&f1)) {
+            *x = a0 + u0 * a1;
+        }
+        let mut n = f1;
+        let (pmin, pmax) = lu_solve_square(&mut b, &mut n, 16);
+        if !pivots_regular(pmin, pmax, 1e-12) {
             continue;
         }
-        let Some(n) = lu.solve(&f1) else { continue };
-        let mus = eigenvalues(&n)?;
+        let mus = crate::eigen::hqr::eigenvalues_in_place(&mut n, 16)?;
         let mut out = Vec::new();
         for mu in mus {
             // u = u0 - 1/mu, V = 1/u = mu / (u0 mu - 1); mu = 1/u0 is V = inf (undamped).
@@ -604,6 +690,80 @@ mod tests {
                 sa.intervals
             );
         }
+    }
+
+    /// The pencil built literally from the matrix equations with nalgebra (slow, obvious).
+    fn literal_pencil(sm: &StateMatrices) -> (DMatrix<f64>, DMatrix<f64>) {
+        let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
+        let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
+        let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
+        let kt = k.transpose();
+        let mut f0 = DMatrix::zeros(16, 16);
+        let mut f1 = DMatrix::zeros(16, 16);
+        for col in 0..16 {
+            let mut r = Mat4::zeros();
+            let mut s = Mat4::zeros();
+            if col < 10 {
+                let (i, j) = SYM[col];
+                r[(i, j)] = 1.0;
+                r[(j, i)] = 1.0;
+            } else {
+                let (i, j) = ANTI[col - 10];
+                s[(i, j)] = 1.0;
+                s[(j, i)] = -1.0;
+            }
+            let e1 = |c: &Mat4| k * s - s * kt - k * r * c.transpose() - c * r * kt;
+            let e2 = |c: &Mat4| r * kt - k * r - c * s - s * c.transpose();
+            let (a0, b0) = (e1(&c0), e2(&c0));
+            let (a1, b1) = (e1(&c1) - e1(&Mat4::zeros()), e2(&c1) - e2(&Mat4::zeros()));
+            for (row, &(p, q)) in SYM.iter().enumerate() {
+                f0[(row, col)] = a0[(p, q)];
+                f1[(row, col)] = a1[(p, q)];
+            }
+            for (row, &(p, q)) in ANTI.iter().enumerate() {
+                f0[(10 + row, col)] = b0[(p, q)];
+                f1[(10 + row, col)] = b1[(p, q)];
+            }
+        }
+        (f0, f1)
+    }
+
+    #[test]
+    fn closed_form_pencil_equals_the_literal_construction() {
+        for p in random_sets(77, 20) {
+            let sm = simplified_state_matrices(&p);
+            let (f0, f1) = reduced_hopf_pencil(&sm).unwrap();
+            let (g0, g1) = literal_pencil(&sm);
+            for r in 0..16 {
+                for c in 0..16 {
+                    let tol = 1e-12 * (1.0 + g0.amax() + g1.amax());
+                    assert!((f0[r * 16 + c] - g0[(r, c)]).abs() < tol, "F0[{r},{c}]");
+                    assert!((f1[r * 16 + c] - g1[(r, c)]).abs() < tol, "F1[{r},{c}]");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lu_solve_square_solves() {
+        let n = 5;
+        let mut a: Vec<f64> = (0..n * n)
+            .map(|k| ((k * 7 % 11) as f64) - 4.0 + if k % 6 == 0 { 9.0 } else { 0.0 })
+            .collect();
+        let a0 = a.clone();
+        let mut b: Vec<f64> = (0..n * n).map(|k| (k % 3) as f64 + 0.5).collect();
+        let b0 = b.clone();
+        let (pmin, pmax) = lu_solve_square(&mut a, &mut b, n);
+        assert!(pmin > 0.0 && pmax >= pmin);
+        for r in 0..n {
+            for c in 0..n {
+                let ax: f64 = (0..n).map(|t| a0[r * n + t] * b[t * n + c]).sum();
+                assert!((ax - b0[r * n + c]).abs() < 1e-12, "({r},{c})");
+            }
+        }
+        let mut sing = vec![1.0, 2.0, 2.0, 4.0];
+        let mut rhs = vec![1.0, 0.0, 0.0, 1.0];
+        assert_eq!(lu_solve_square(&mut sing, &mut rhs, 2).0, 0.0);
     }
 
     #[test]
