@@ -39,6 +39,13 @@ from .model import (
     system_matrices,
 )
 from .params import PARAMETERS, BogieParams, ParameterInfo
+from .plotting import (  # matplotlib is imported only when a plot function is called
+    plot_eigenvalues,
+    plot_mode_shape,
+    plot_stability_map,
+    plot_time_history,
+    track_modes,
+)
 from .simulate import DEFAULT_X0, ContactHistory, Simulation, simulate
 from .stability import (
     CriticalMode,
@@ -82,9 +89,14 @@ __all__ = [
     "linearised_creep",
     "modal_properties",
     "mu_from_contact",
+    "plot_eigenvalues",
+    "plot_mode_shape",
+    "plot_stability_map",
+    "plot_time_history",
     "simulate",
     "stability_intervals",
     "stability_map",
     "state_matrix",
     "system_matrices",
+    "track_modes",
 ]

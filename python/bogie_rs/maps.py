@@ -18,12 +18,16 @@ import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import _checks, _core
 from .params import BogieParams
 from .stability import DEFAULT_V_MAX
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = ["StabilityMap", "critical_speed_grid", "critical_speeds", "stability_map"]
 
@@ -274,6 +278,16 @@ class StabilityMap:
             np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
         else:
             raise ValueError(f"unknown map file type {path.suffix!r}: use .npz or .csv")
+
+    def plot(self, **kwargs: Any) -> Axes:
+        """Filled contours of V_cr with labelled iso-speed lines (figures 5-10).
+
+        Needs matplotlib (the ``plot`` extra); keyword arguments and the returned Axes are
+        those of :func:`bogie_rs.plotting.plot_stability_map`.
+        """
+        from .plotting import plot_stability_map
+
+        return plot_stability_map(self, **kwargs)
 
 
 def stability_map(

@@ -1,0 +1,459 @@
+"""The plotting hooks (``bogie_rs.plotting``, the ``plot`` extra) and mode tracking.
+
+Every plot is drawn with the Agg backend and saved as a PNG; the tests read back what was
+drawn (line data, axis labels and scales, shading, contours) and compare it with the
+computed data it stands for.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+from param_sets import WINDOW_SET
+
+import bogie_rs as br
+from bogie_rs import BogieParams, plotting
+
+matplotlib = pytest.importorskip("matplotlib", reason="matplotlib is the [plot] extra")
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+def save_png(fig, path: Path) -> None:
+    fig.savefig(path, dpi=60)
+    data = path.read_bytes()
+    assert data[:8] == PNG_SIGNATURE
+    assert len(data) > 2000  # a drawn figure, not an empty canvas
+
+
+def mode_lines(ax) -> list:
+    return [ln for ln in ax.get_lines() if str(ln.get_label()).startswith("mode ")]
+
+
+def x_extent(patch) -> tuple[float, float]:
+    """x range (data units) of an axvspan patch (Rectangle or Polygon)."""
+    xy = patch.get_patch_transform().transform(patch.get_path().vertices)
+    return float(xy[:, 0].min()), float(xy[:, 0].max())
+
+
+@pytest.fixture(scope="module")
+def comparison() -> br.ModelComparison:
+    return br.compare_models(BogieParams(), 55.0, 2.0, 1e-3)
+
+
+# ------------------------------------------------------------------- time histories
+
+
+def test_time_history_plots_the_coordinates_in_mm_and_mrad(comparison, tmp_path):
+    sims = [comparison.kalker, comparison.linear]
+    axes = br.plot_time_history(sims)
+    assert axes.shape == (2, 2)
+    assert all(isinstance(a, matplotlib.axes.Axes) for a in axes.flat)
+    for ax, name, unit in zip(
+        axes.flat, ("y_f", "y_r", "psi_f", "psi_r"), ("mm", "mm", "mrad", "mrad"), strict=True
+    ):
+        assert ax.get_ylabel().endswith(f"({unit})")
+        assert ax.get_xlabel() == "t (s)"
+        lines = ax.get_lines()
+        assert len(lines) == 2
+        for line, sim in zip(lines, sims, strict=True):
+            np.testing.assert_array_equal(line.get_xdata(), sim.t)
+            np.testing.assert_array_equal(line.get_ydata(), sim[name] * 1e3)
+    # the paper's key: nonlinear as a line, linear with open circles
+    kal, lin = axes.flat[0].get_lines()
+    assert kal.get_linestyle() == "-" and kal.get_marker() in ("None", "", None)
+    assert lin.get_marker() == "o" and lin.get_markerfacecolor() == "none"
+    texts = [t.get_text() for t in axes.flat[0].get_legend().get_texts()]
+    assert texts == ["nonlinear (Kalker)", "linear (simplified)"]
+    assert "55 m/s" in axes.flat[0].figure.get_suptitle()
+    save_png(axes.flat[0].figure, tmp_path / "history.png")
+
+
+def test_time_history_into_given_axes_with_labels_and_styles(tmp_path):
+    p = BogieParams()
+    a = br.simulate(p, 50.0, 0.5, 1e-3)
+    b = br.simulate(p, 60.0, 0.5, 1e-3, method="analytic")
+    fig, given = plt.subplots(1, 2)
+    out = br.plot_time_history(
+        [a, b],
+        coordinates=("psi_r", "dy_f"),
+        axes=given,
+        labels=["slow", "fast"],
+        styles=[{"color": "k"}, {"color": "r", "linestyle": ":"}],
+    )
+    assert list(out.flat) == list(given)
+    assert given[0].get_ylabel().endswith("(mrad)")
+    assert given[1].get_ylabel().endswith("(mm/s)")
+    np.testing.assert_array_equal(given[1].get_lines()[1].get_ydata(), b["dy_f"] * 1e3)
+    assert given[0].get_lines()[1].get_linestyle() == ":"
+    assert [t.get_text() for t in given[0].get_legend().get_texts()] == ["slow", "fast"]
+    save_png(fig, tmp_path / "given.png")
+
+
+def test_time_history_of_one_simulation_and_default_labels():
+    sim = br.simulate(BogieParams(), 60.0, 0.3, 1e-3)
+    axes = br.plot_time_history(sim, coordinates=("y_f",))
+    assert axes.shape == (1, 1)
+    np.testing.assert_array_equal(axes[0, 0].get_lines()[0].get_ydata(), sim["y_f"] * 1e3)
+    assert "linear (simplified)" in axes[0, 0].figure.get_suptitle()
+    p = BogieParams()
+    sims = [br.simulate(p, v, 0.2, 1e-3) for v in (50.0, 55.0)]
+    axes = br.plot_time_history(sims)
+    texts = [t.get_text() for t in axes.flat[0].get_legend().get_texts()]
+    assert texts == ["linear (simplified), V = 50 m/s", "linear (simplified), V = 55 m/s"]
+
+
+def test_time_history_rejects_bad_input(comparison):
+    with pytest.raises(ValueError, match="unknown coordinate"):
+        br.plot_time_history(comparison.linear, coordinates=("y_x",))
+    with pytest.raises(ValueError, match="labels"):
+        br.plot_time_history(comparison.linear, labels=["a", "b"])
+    with pytest.raises(TypeError, match="Simulation"):
+        br.plot_time_history([])
+    _fig, one = plt.subplots()
+    with pytest.raises(ValueError, match="1 Axes for 4 coordinates"):
+        br.plot_time_history(comparison.linear, axes=[one])
+
+
+# ---------------------------------------------------------------------- mode tracking
+
+
+def test_track_modes_rows_are_the_eigenvalues_permuted():
+    p = BogieParams()
+    v = np.linspace(1.0, 300.0, 300)
+    lam = br.track_modes(p, v)
+    ref = br.eigenvalues(p, v)
+    assert lam.shape == (300, 8) and lam.dtype == np.complex128
+    np.testing.assert_array_equal(lam[0], ref[0])  # row 0 keeps the documented order
+    for row, r in zip(lam, ref, strict=True):
+        np.testing.assert_array_equal(np.sort_complex(row), np.sort_complex(r))
+
+
+def test_track_modes_follows_the_modes_independently_of_the_grid():
+    """Tracked on 600 speeds or on 60 000, the same columns hold the same modes: no swap
+    where real parts cross, no dependence on how coarse the given grid is (even at 1 m/s,
+    where the creep-dominated eigenvalues move by more than their spacing per step)."""
+    p = BogieParams()
+    fine = np.linspace(1.0, 300.0, 59_801)  # step 0.005 m/s
+    lam_fine = br.track_modes(p, fine)
+    every = 100
+    lam_coarse = br.track_modes(p, fine[::every])
+    np.testing.assert_array_equal(lam_coarse, lam_fine[::every])
+
+    # On the fine grid every step is small against the spacing of the eigenvalues
+    # (largest at 1 m/s, where the fast eigenvalues scale as 1/V), except within 0.1 m/s
+    # of the one speed where the two real eigenvalues meet (~191.7 m/s): there the
+    # spacing itself goes to zero like the square root of the distance.
+    step = np.abs(np.diff(lam_fine, axis=0))  # per mode
+    sep = np.array([plotting._separation(r) for r in lam_fine])  # per mode
+    ratio = (step / np.minimum(sep[:-1], sep[1:])).max(axis=1)
+    n_real = np.sum(np.abs(lam_fine.imag) <= 1e-9 * np.abs(lam_fine), axis=1)
+    meet = np.flatnonzero(np.diff(n_real))
+    assert len(meet) == 1 and 190.0 < fine[meet[0]] < 193.0
+    away = np.abs(np.arange(len(ratio)) - meet[0]) > 20
+    assert ratio[away].max() < 0.15
+    assert ratio[away & (fine[:-1] > 10.0)].max() < 0.05
+
+
+def test_track_modes_real_part_crossings_do_not_swap():
+    """Where the real parts of two shown modes cross (the default set has one such
+    crossing, near 174 m/s, of a real eigenvalue and the ~15.7 Hz pair), each column keeps
+    its own branch: its imaginary part stays continuous, where a re-sort by real part would
+    exchange the two."""
+    p = BogieParams()
+    v = np.linspace(1.0, 300.0, 600)
+    lam = br.track_modes(p, v)
+    upper = lam.imag >= 0
+    shown = [i for i in range(8) if upper[:, i].any()]
+    crossings = []
+    for n, a in enumerate(shown):
+        for b in shown[n + 1 :]:
+            both = upper[:, a] & upper[:, b]
+            change = np.flatnonzero(np.diff(np.sign(lam[:, a].real - lam[:, b].real)))
+            crossings += [(a, b, k) for k in change if both[k] and both[k + 1]]
+    assert len(crossings) == 1
+    a, b, k = crossings[0]
+    assert 170.0 < v[k] < 180.0
+    for c in (a, b):
+        window = lam[k - 3 : k + 5, c]
+        assert np.abs(np.diff(window.imag)).max() < 1.0  # 1/s: no jump between branches
+        assert np.abs(np.diff(window.real)).max() < 1.0
+    assert {abs(lam[k, a].imag) < 1e-9, abs(lam[k, b].imag) < 1e-9} == {True, False}
+    # the hunting mode and the second Hopf mode: one column each, crossing Re = 0 once,
+    # at its own Hopf speed
+    for h in br.hopf_points(p):
+        j = int(np.argmin(np.abs(v - h.speed)))
+        c = int(np.argmin(np.abs(lam[j] - h.eigenvalue)))
+        assert upper[:, c].all()
+        change = np.flatnonzero(np.diff(np.sign(lam[:, c].real)))
+        assert len(change) == 1
+        assert v[change[0]] <= h.speed <= v[change[0] + 1]
+
+
+def test_track_modes_conjugate_structure_and_scalar():
+    p = BogieParams()
+    lam = br.track_modes(p, np.linspace(50.0, 70.0, 21))
+    for row in lam:
+        np.testing.assert_allclose(np.sort_complex(np.conj(row)), np.sort_complex(row))
+    one = br.track_modes(p, 60.0)
+    np.testing.assert_array_equal(one, br.eigenvalues(p, np.array([60.0])))
+    with pytest.raises(ValueError, match="speeds"):
+        br.track_modes(p, [10.0, -1.0])
+
+
+# ------------------------------------------------------------------------ eigenvalues
+
+
+def test_eigenvalue_plot_data_equal_the_tracked_modes(tmp_path):
+    p = BogieParams()
+    v = np.linspace(55.0, 65.0, 41)
+    ax = br.plot_eigenvalues(p, v)
+    assert isinstance(ax, matplotlib.axes.Axes)
+    assert ax.get_xlabel() == "V (m/s)"
+    assert "(1/s)" in ax.get_ylabel() and "Re" in ax.get_ylabel()
+    lam = br.track_modes(p, v)
+    shown = [i for i in range(8) if (lam[:, i].imag >= 0).any()]
+    lines = mode_lines(ax)
+    assert len(lines) == len(shown) == 5  # 3 oscillatory pairs and 2 real eigenvalues
+    for line, i in zip(lines, shown, strict=True):
+        expected = np.where(lam[:, i].imag >= 0, lam[:, i].real, np.nan)
+        np.testing.assert_array_equal(line.get_xdata(), v)
+        np.testing.assert_array_equal(line.get_ydata(), expected)
+    colours = [line.get_color() for line in lines]
+    assert len(set(colours)) == len(colours)
+    # the hunting mode's line crosses zero at V_cr
+    vcr = br.critical_speed(p, 65.0)
+    assert ax.get_yscale() == "symlog"  # real parts down to -300 1/s
+    (vline,) = [ln for ln in ax.get_lines() if ln.get_gid() == "vcr"]
+    assert vline.get_xdata()[0] == pytest.approx(vcr)
+    assert "59.22 m/s" in vline.get_label()
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "stable" in legend and any("59.22 m/s" in t for t in legend)
+    save_png(ax.figure, tmp_path / "fig4.png")
+
+
+def test_eigenvalue_plot_all_kinds(tmp_path):
+    p = BogieParams()
+    v = np.linspace(1.0, 300.0, 200)
+    axes = br.plot_eigenvalues(p, v, kind="all")
+    assert axes.shape == (3,)
+    assert [a.get_ylabel().split(",")[0] for a in axes] == [
+        r"Re($\lambda$) (1/s)",
+        "$f$ (Hz)",
+        r"$\zeta$ (-)",
+    ]
+    assert axes[-1].get_xlabel() == "V (m/s)"
+    lam = br.track_modes(p, v)
+    shown = [i for i in range(8) if (lam[:, i].imag >= 0).any()]
+    freq, zeta = br.modal_properties(lam)
+    for line, i in zip(mode_lines(axes[1]), shown, strict=True):
+        mask = lam[:, i].imag >= 0
+        np.testing.assert_array_equal(line.get_ydata(), np.where(mask, freq[:, i], np.nan))
+    for line, i in zip(mode_lines(axes[2]), shown, strict=True):
+        mask = lam[:, i].imag >= 0
+        np.testing.assert_array_equal(line.get_ydata(), np.where(mask, zeta[:, i], np.nan))
+    # each mode has the same colour in every panel
+    for a in axes[1:]:
+        assert [ln.get_color() for ln in mode_lines(a)] == [
+            ln.get_color() for ln in mode_lines(axes[0])
+        ]
+    save_png(axes[0].figure, tmp_path / "all.png")
+
+    one = br.plot_eigenvalues(p, v, kind="frequency", yscale="linear")
+    assert one.get_ylabel() == "$f$ (Hz)"
+    lin = br.plot_eigenvalues(p, np.linspace(55.0, 65.0, 11), yscale="linear")
+    assert lin.get_yscale() == "linear"
+
+
+@pytest.mark.parametrize("params", [BogieParams(), BogieParams.from_dict(WINDOW_SET)])
+def test_stable_shading_is_the_complement_of_the_unstable_intervals(params):
+    v = np.linspace(10.0, 250.0, 121)
+    ax = br.plot_eigenvalues(params, v, kind="damping")
+    spans = sorted(x_extent(p) for p in ax.patches if p.get_gid() == "stable")
+    unstable = br.stability_intervals(params, 250.0)
+    expected, start = [], 10.0
+    for a, b in unstable:
+        if a > start:
+            expected.append((start, a))
+        start = max(start, b)
+    if start < 250.0:
+        expected.append((start, 250.0))
+    assert len(spans) == len(expected) >= 1
+    for (a, b), (c, d) in zip(spans, expected, strict=True):
+        assert a == pytest.approx(c) and b == pytest.approx(d)
+    if params != BogieParams():
+        assert len(unstable) == 2 and len(spans) == 2  # the restabilising window
+    # at the middle of every shaded span the bogie is stable, elsewhere not
+    for a, b in spans:
+        assert br.eigenvalues(params, 0.5 * (a + b))[0].real < 0
+
+
+def test_eigenvalue_plot_when_stable_everywhere_and_into_given_axes():
+    p = BogieParams()
+    _fig, given = plt.subplots()
+    out = br.plot_eigenvalues(p, np.linspace(10.0, 50.0, 9), ax=given, kind="damping")
+    assert out is given
+    assert not [ln for ln in given.get_lines() if ln.get_gid() == "vcr"]
+    legend = [t.get_text() for t in given.get_legend().get_texts()]
+    assert "stable up to 50 m/s" in legend
+    with pytest.raises(ValueError, match="kind"):
+        br.plot_eigenvalues(p, [50.0, 60.0], kind="imag")
+    with pytest.raises(ValueError, match="3 Axes"):
+        br.plot_eigenvalues(p, [50.0, 60.0], kind="all", ax=given)
+
+
+# ---------------------------------------------------------------------- stability map
+
+
+@pytest.fixture(scope="module")
+def kx_ky_map() -> br.StabilityMap:
+    """Non-square on purpose (vcr[i, j] is x[i], y[j]: the plot must transpose)."""
+    return br.stability_map(
+        BogieParams(), "k_x", np.geomspace(1e5, 1e7, 17), "k_y", np.geomspace(1e5, 1e7, 11)
+    )
+
+
+def test_stability_map_plot(kx_ky_map, tmp_path):
+    m = kx_ky_map
+    assert np.isinf(m.vcr).any() and np.isfinite(m.vcr).any()
+    ax = m.plot()
+    assert isinstance(ax, matplotlib.axes.Axes)
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    assert ax.get_xlabel() == "Axlebox longitudinal stiffness $k_{x}$ (N/m)"
+    assert ax.get_ylabel() == "Axlebox lateral stiffness $k_{y}$ (N/m)"
+    assert "$k_{x}$" in ax.get_title() and "simplified" in ax.get_title()
+    fig = ax.figure
+    cbar_axes = [a for a in fig.axes if a is not ax]
+    assert len(cbar_axes) == 1 and cbar_axes[0].get_ylabel() == r"$V_\mathrm{cr}$ (m/s)"
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["stable up to 300 m/s"]
+    save_png(fig, tmp_path / "map.png")
+
+
+def test_stability_map_contours_lie_where_vcr_has_their_level(kx_ky_map):
+    """Every vertex of every iso-speed line lies in a grid cell whose corner values
+    bracket the line's level: the map is drawn the right way round."""
+    m = kx_ky_map
+    ax = plotting.plot_stability_map(m, levels=[60.0, 90.0, 150.0, 240.0])
+    lines = [c for c in ax.collections if isinstance(c, matplotlib.contour.ContourSet)]
+    lines = [c for c in lines if not c.filled]
+    assert len(lines) == 1
+    cs = lines[0]
+    np.testing.assert_array_equal(cs.levels, [60.0, 90.0, 150.0, 240.0])
+    checked = 0
+    for level, segs in zip(cs.levels, cs.allsegs, strict=True):
+        for seg in segs:
+            for xv, yv in seg:
+                i = int(np.clip(np.searchsorted(m.x, xv, side="right") - 1, 0, len(m.x) - 2))
+                j = int(np.clip(np.searchsorted(m.y, yv, side="right") - 1, 0, len(m.y) - 2))
+                corners = m.vcr[i : i + 2, j : j + 2]
+                assert np.nanmin(corners) - 1e-9 <= level <= np.nanmax(corners) + 1e-9
+                checked += 1
+    assert checked > 20
+    # a clabel per level that has a line long enough to carry one
+    assert {t.get_text() for t in cs.labelTexts} <= {"60", "90", "150", "240"}
+    assert len(cs.labelTexts) >= 3
+
+
+def test_stability_map_linear_axes_and_options():
+    p = BogieParams()
+    m = br.stability_map(p, "I_f", np.linspace(400, 1400, 6), "I_r", np.linspace(400, 1400, 5))
+    ax = plotting.plot_stability_map(m, levels=5, colorbar=False, label_lines=False)
+    assert ax.get_xscale() == "linear" and ax.get_yscale() == "linear"
+    assert ax.get_xlabel() == "Front wheelset yaw inertia $I_{f}$ (kg m$^{2}$)"
+    assert ax.get_legend() is None  # no stable or zero region: nothing to explain
+    assert len(ax.figure.axes) == 1
+    forced = plotting.plot_stability_map(m, logx=True, logy=False)
+    assert forced.get_xscale() == "log" and forced.get_yscale() == "linear"
+    geo = br.stability_map(p, "delta0", np.geomspace(0.05, 0.3, 4), "mu_y", [140.0, 160.0])
+    ax = plotting.plot_stability_map(geo)
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "linear"  # 2 values: linear
+    assert ax.get_xlabel() == r"Nominal conicity $\delta_{0}$ (-)"
+    assert ax.get_ylabel() == r"$\mu_{y}$ (-)"  # long description: symbol and unit only
+
+
+def test_stability_map_marks_zero_critical_speed():
+    p = BogieParams()
+    x = np.linspace(400.0, 1400.0, 5)
+    y = np.linspace(400.0, 1400.0, 4)
+    vcr = np.full((5, 4), 80.0)
+    vcr[0, 0] = 0.0
+    vcr[-1, -1] = math.inf
+    m = br.StabilityMap("I_f", x, "I_r", y, vcr, 300.0, "simplified", "exact", p)
+    ax = m.plot()
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["stable up to 300 m/s", "unstable at any speed"]
+    with pytest.raises(TypeError, match="StabilityMap"):
+        plotting.plot_stability_map(vcr)  # type: ignore[arg-type]
+
+
+# ------------------------------------------------------------------------ mode shape
+
+
+def test_mode_shape_plot(tmp_path):
+    mode = br.critical_mode(BogieParams())
+    assert mode is not None
+    ax = br.plot_mode_shape(mode)
+    heights = [b.get_height() for b in ax.patches]
+    np.testing.assert_allclose(heights, mode.amplitude)
+    notes = [t.get_text() for t in ax.texts]
+    assert notes == [f"{ph:+.0f}°" for ph in mode.phase_deg]
+    assert "59.22 m/s" in ax.get_title() and "Hz" in ax.get_title()
+    ticks = [t.get_text() for t in ax.get_xticklabels()]
+    assert ticks == ["$y_{f}$ (m)", "$y_{r}$ (m)", r"$\psi_{f}$ (rad)", r"$\psi_{r}$ (rad)"]
+    save_png(ax.figure, tmp_path / "mode.png")
+
+
+# ------------------------------------------------------------- without matplotlib
+
+
+def test_plot_functions_name_the_extra_when_matplotlib_is_missing(monkeypatch, comparison):
+    for name in [k for k in sys.modules if k == "matplotlib" or k.startswith("matplotlib.")]:
+        monkeypatch.setitem(sys.modules, name, None)
+    p = BogieParams()
+    calls = [
+        lambda: br.plot_time_history(comparison.linear),
+        lambda: br.plot_eigenvalues(p, [50.0, 60.0]),
+        lambda: plotting.plot_stability_map(
+            br.StabilityMap("k_x", np.ones(2), "k_y", np.ones(2), np.ones((2, 2)))
+        ),
+        lambda: br.plot_mode_shape(br.critical_mode(p)),  # type: ignore[arg-type]
+    ]
+    for call in calls:
+        with pytest.raises(ImportError, match=r"bogie_rs\[plot\]"):
+            call()
+    # tracking needs no matplotlib
+    assert br.track_modes(p, [50.0, 60.0]).shape == (2, 8)
+
+
+def test_import_bogie_rs_does_not_import_matplotlib():
+    code = textwrap.dedent(
+        """
+        import sys
+        sys.modules["matplotlib"] = None  # as if not installed
+        import bogie_rs
+        print(bogie_rs.track_modes(bogie_rs.BogieParams(), [60.0]).shape)
+        try:
+            bogie_rs.plot_eigenvalues(bogie_rs.BogieParams(), [60.0])
+        except ImportError as exc:
+            print("ImportError:", exc)
+        """
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "(1, 8)" in res.stdout
+    assert 'pip install "bogie_rs[plot]"' in res.stdout
