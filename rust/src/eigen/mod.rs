@@ -42,14 +42,6 @@ where
     Ok(values)
 }
 
-/// The largest real part of the eigenvalues of `m` (the stability margin, 1/s).
-pub fn spectral_abscissa<D: Dim>(m: &OMatrix<f64, D, D>) -> Result<f64>
-where
-    DefaultAllocator: Allocator<D, D>,
-{
-    Ok(eigenvalues(m)?[0].re)
-}
-
 /// Eigenvalues of the 8 x 8 state matrix, sorted, as a fixed-size array.
 pub fn eigenvalues8(m: &crate::model::Mat8) -> Result<[Complex64; 8]> {
     let mut a = [0.0; 64];
