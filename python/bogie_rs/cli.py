@@ -3,6 +3,7 @@
     bogie-rs critical-speed [--params FILE] [--set NAME=VALUE ...] [--v-max V] [--json]
     bogie-rs eigen --speeds 55:65:11 [--params FILE] [--set NAME=VALUE ...] [--json]
     bogie-rs params [--params FILE] [--set NAME=VALUE ...]
+    bogie-rs paper --out DIR [--params FILE] [--set NAME=VALUE ...] [--quick] [--format png,svg]
 
 Speeds are in m/s; every parameter is in SI units (``bogie-rs params --help`` lists them).
 """
@@ -240,6 +241,25 @@ def _cmd_params(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from .paper import write_paper_report
+
+    p = _params(args)
+    source = args.params or "the built-in default set"
+    if args.set:
+        source += f", with {' '.join(args.set)}"
+    report = write_paper_report(
+        args.out,
+        p,
+        quick=args.quick,
+        formats=[f for f in args.format.split(",") if f.strip()],
+        progress=True,
+        source=source,
+    )
+    print(f"written {report} and {report.with_suffix('.html')}")
+    return 0
+
+
 def _parameter_help() -> str:
     width = max(len(i.name) for i in PARAMETERS)
     lines = ["parameters (SI units):"]
@@ -346,6 +366,24 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     pa.set_defaults(func=_cmd_params)
+
+    pp = sub.add_parser(
+        "paper",
+        parents=[common],
+        help="regenerate the paper's figures 2-10 and a report (report.md, report.html)",
+        description="Regenerate every figure of Sen (2021) (figures 2-10) for the parameter "
+        "set, with report.md and report.html: critical speed against the paper's, eigenvalue "
+        "table, simplified vs. Kalker, and the paper's map trends against the model's.",
+    )
+    pp.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    pp.add_argument("--quick", action="store_true", help="coarse grids (for tests)")
+    pp.add_argument(
+        "--format",
+        default="png,svg",
+        metavar="FMTS",
+        help="comma-separated image formats (default %(default)s)",
+    )
+    pp.set_defaults(func=_cmd_paper)
     return parser
 
 

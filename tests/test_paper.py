@@ -1,0 +1,152 @@
+"""``bogie-rs paper``: every figure, report.md/report.html, and the trend measures."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib")
+
+import bogie_rs as br
+from bogie_rs import paper
+from bogie_rs.cli import main
+from bogie_rs.maps import StabilityMap
+
+FIGURES = [f"fig{n:02d}" for n in range(2, 11)]
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("paper")
+    assert main(["paper", "--out", str(out), "--quick"]) == 0
+    return out
+
+
+def test_every_figure_in_both_formats(quick_run: Path) -> None:
+    for stem in FIGURES:
+        for fmt in ("png", "svg"):
+            path = quick_run / f"{stem}.{fmt}"
+            assert path.is_file(), path
+            assert path.stat().st_size > 1000, path
+    assert (quick_run / "fig02.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert b"<svg" in (quick_run / "fig05.svg").read_bytes()[:2000]
+
+
+def test_report_numbers(quick_run: Path) -> None:
+    md = (quick_run / "report.md").read_text()
+    page = (quick_run / "report.html").read_text()
+    vcr = br.critical_speed(br.BogieParams())
+    for text in (md, page):
+        assert f"V_cr = {vcr:.4f} m/s ({vcr * 3.6:.2f} km/h)" in text
+        assert "58.66" in text
+        assert "bogie-rs paper --out DIR" in text
+    mode = br.critical_mode(br.BogieParams())
+    assert mode is not None
+    assert f"{mode.frequency:.4f} Hz" in md
+    assert f"{br.critical_speed(br.BogieParams(), contact='kalker'):.4f}" in md
+    assert "not published" in md
+
+
+def test_eigenvalue_table_has_eleven_speeds(quick_run: Path) -> None:
+    md = (quick_run / "report.md").read_text()
+    section = md.split("## Eigenvalues over 55-65 m/s", 1)[1].split("\n## ", 1)[0]
+    rows = [r for r in section.splitlines() if re.match(r"\| \d+ \|", r)]
+    assert [int(r.split("|")[1]) for r in rows] == list(range(55, 66))
+    lam = br.eigenvalues(br.BogieParams(), 60.0)
+    top = max((e for e in lam if e.imag >= 0), key=lambda e: e.real)
+    assert f"| 60 | {top.real:+.5f} | {top.imag:.4f} |" in section
+
+
+def test_comparison_tables(quick_run: Path) -> None:
+    md = (quick_run / "report.md").read_text()
+    c = br.compare_models(br.BogieParams(), 55.0, 10.0, 1e-3)
+    assert f"| y_f | {c.rms['y_f']:.3e} m |" in md
+    assert "DEFAULT_X0" in md
+    assert "Figure 3 stops at 5 s" in md
+
+
+def test_verdict_line_per_map_consistent_with_the_data(quick_run: Path) -> None:
+    md = (quick_run / "report.md").read_text()
+    html = (quick_run / "report.html").read_text()
+    for spec in paper.MAPS:
+        match = re.search(rf"\*\*Verdict for figure {spec.fig}: ([a-z ]+)\*\*", md)
+        assert match, spec.fig
+        assert match.group(1) in (paper.HOLDS, paper.PARTLY, paper.FAILS)
+        assert f"<strong>Verdict for figure {spec.fig}: {match.group(1)}</strong>" in html
+        # Recompute the map of the quick run and its verdict from the measures.
+        x, y = spec.axes(7)
+        m = br.stability_map(br.BogieParams(), spec.x_name, x, spec.y_name, y)
+        checks = paper.measure_trends(spec.fig, m)
+        assert match.group(1) == paper.combine([c.verdict for c in checks])
+    assert 'src="data:image/png;base64,' in html
+    assert "<table>" in html
+
+
+def _map(vcr: np.ndarray, x: np.ndarray, y: np.ndarray) -> StabilityMap:
+    p = br.BogieParams()
+    return StabilityMap("k_s", x, "K_b", y, vcr, 300.0, "simplified", "exact", p)
+
+
+def test_direction_measure_on_synthetic_maps() -> None:
+    x = np.geomspace(1e5, 1e7, 9)
+    y = np.geomspace(1e5, 1e7, 7)
+    gx, gy = np.meshgrid(x, y, indexing="ij")
+    rising = 50.0 + 10.0 * np.log(gx / 1e5) - 2.0 * np.log(gy / 1e5)
+    dx, dy = paper.log_gradients(_map(rising, x, y))
+    np.testing.assert_allclose(dx, 10.0, rtol=1e-9)
+    np.testing.assert_allclose(dy, -2.0, rtol=1e-9)
+    assert paper.direction_verdict(dx, 1)[0] == paper.HOLDS
+    assert paper.direction_verdict(dx, -1)[0] == paper.FAILS
+    assert paper.direction_verdict(dy, -1)[0] == paper.HOLDS
+    # A hump along x: rising on the first 2/3 of the axis only -> partly.
+    hump = 100.0 - (np.log(gx / 1e5) - 3.0) ** 2 + 0.0 * gy
+    hx, _ = paper.log_gradients(_map(hump, x, y))
+    assert paper.direction_verdict(hx, 1)[0] == paper.PARTLY
+    verdict, ratio = paper.compare_sensitivity(dx, dy)
+    assert verdict == paper.HOLDS and ratio == pytest.approx(5.0)
+    assert paper.compare_sensitivity(dy, dx)[0] == paper.FAILS
+    assert paper.compare_sensitivity(dx, dy, dominant=True)[0] == paper.HOLDS
+    assert paper.compare_sensitivity(dx, 3.0 * dy, dominant=True)[0] == paper.PARTLY
+    # Non-finite critical speeds are left out, not treated as slopes.
+    holey = rising.copy()
+    holey[4, 3] = np.inf
+    hx2, _ = paper.log_gradients(_map(holey, x, y))
+    assert np.isnan(hx2[4, 3]) and np.isfinite(hx2[0, 0])
+
+
+def test_figure_8_maximum_measures() -> None:
+    x = np.geomspace(1e5, 1e7, 11)
+    y = np.geomspace(1e5, 1e7, 11)
+    gx, gy = np.meshgrid(np.log10(x), np.log10(y), indexing="ij")
+    # A peak at high k_s, low K_b: the paper's picture.
+    peak = 200.0 - 40.0 * ((gx - 6.6) ** 2 + (gy - 5.4) ** 2)
+    checks = paper.measure_trends(8, _map(peak, x, y))
+    assert checks[-1].verdict == paper.HOLDS
+    assert checks[-2].verdict == paper.HOLDS  # interior maximum, falling beyond it
+    # Monotone growth: the maximum is in a corner.
+    mono = 50.0 + 10.0 * (gx + gy)
+    checks = paper.measure_trends(8, _map(mono, x, y))
+    assert checks[-1].verdict == paper.FAILS
+    assert checks[-2].verdict == paper.FAILS
+    assert checks[2].verdict == paper.HOLDS  # increasing both improves V_cr
+
+
+def test_combine_and_markdown() -> None:
+    assert paper.combine([paper.HOLDS, paper.HOLDS]) == paper.HOLDS
+    assert paper.combine([paper.FAILS, paper.FAILS]) == paper.FAILS
+    assert paper.combine([paper.HOLDS, paper.FAILS]) == paper.PARTLY
+    page = paper.markdown_to_html(
+        "# T\n\ntext `code` **b**\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n- x\n- y\n",
+        "title",
+    )
+    assert "<h1>T</h1>" in page
+    assert "<code>code</code>" in page and "<strong>b</strong>" in page
+    assert "<tr><td>1</td><td>2</td></tr>" in page
+    assert "<ul><li>x</li><li>y</li></ul>" in page
+
+
+def test_bad_format_is_an_input_error(tmp_path: Path) -> None:
+    assert main(["paper", "--out", str(tmp_path), "--quick", "--format", ","]) == 2
