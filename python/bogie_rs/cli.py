@@ -235,6 +235,8 @@ def _cmd_map(args: argparse.Namespace) -> int:
 
 
 def _cmd_params(args: argparse.Namespace) -> int:
+    if args.default and (args.params or args.set):
+        raise ValueError("--default prints the built-in set: it excludes --params and --set")
     p = _params(args)
     source = args.params or "the built-in default set"
     sys.stdout.write(p.to_toml(header=f"bogie_rs parameter set, from {source} (SI units)"))
@@ -364,6 +366,11 @@ def build_parser() -> argparse.ArgumentParser:
         "as TOML: bogie-rs params > bogie.toml",
         epilog=_parameter_help(),
         formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    pa.add_argument(
+        "--default",
+        action="store_true",
+        help="print the built-in default set (bogie-rs params --default > bogie.toml)",
     )
     pa.set_defaults(func=_cmd_params)
 

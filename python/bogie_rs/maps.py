@@ -254,6 +254,37 @@ class StabilityMap:
     params: BogieParams = field(default_factory=BogieParams, repr=False)
     """The base parameter set."""
 
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame`` of V_cr (m/s) with ``x`` as index and ``y`` as columns
+        (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from None
+        return pd.DataFrame(
+            self.vcr,
+            index=pd.Index(self.x, name=self.x_name),
+            columns=pd.Index(self.y, name=self.y_name),
+        )
+
+    def to_xarray(self) -> Any:
+        """An ``xarray.DataArray`` of V_cr (m/s) over the two parameters (needs xarray)."""
+        try:
+            import xarray as xr
+        except ImportError:
+            raise ImportError("to_xarray() needs xarray: pip install xarray") from None
+        units = {n: BogieParams.info(n).unit for n in (self.x_name, self.y_name)}
+        return xr.DataArray(
+            self.vcr,
+            dims=(self.x_name, self.y_name),
+            coords={
+                self.x_name: (self.x_name, self.x, {"units": units[self.x_name]}),
+                self.y_name: (self.y_name, self.y, {"units": units[self.y_name]}),
+            },
+            name="vcr",
+            attrs={"units": "m/s", "v_max_m_s": self.v_max, "contact": self.contact},
+        )
+
     def save(self, path: str | Path) -> None:
         """Write the map: ``.npz`` (arrays and metadata) or ``.csv`` (one row per point:
         x, y, V_cr in m/s; ``inf`` written as ``inf``)."""

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -106,6 +107,64 @@ class Simulation:
 
     def __len__(self) -> int:
         return len(self.t)
+
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """Columns ``t`` and every state variable (SI units), as 1-D arrays."""
+        out = {"t": self.t}
+        out.update({name: self.y[:, i] for i, name in enumerate(STATE_NAMES)})
+        return out
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the response: ``.csv`` (a header row ``t,y_f,...``, SI units) or ``.npz``
+        (arrays ``t``, ``y`` and the metadata ``V``, ``method``, ``contact``, ``hertz``,
+        ``params``)."""
+        from pathlib import Path
+
+        path = Path(path)
+        if path.suffix == ".csv":
+            data = np.column_stack([self.t, self.y])
+            header = ",".join(("t", *STATE_NAMES))
+            np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
+        elif path.suffix == ".npz":
+            np.savez(
+                path,
+                t=self.t,
+                y=self.y,
+                V=self.V,
+                method=self.method,
+                contact=self.contact,
+                hertz=self.hertz,
+                params=self.params.to_array(),
+            )
+        else:
+            raise ValueError(f"unknown file type {path.suffix!r}: use .csv or .npz")
+
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame`` indexed by ``t`` (s), one column per state (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from None
+        d = self.to_dict()
+        t = d.pop("t")
+        return pd.DataFrame(d, index=pd.Index(t, name="t"))
+
+    def to_xarray(self) -> Any:
+        """An ``xarray.Dataset`` over ``t`` (s), one variable per state with its unit (needs
+        xarray)."""
+        try:
+            import xarray as xr
+        except ImportError:
+            raise ImportError("to_xarray() needs xarray: pip install xarray") from None
+        data = {
+            name: ("t", self.y[:, i], {"units": unit})
+            for i, (name, unit) in enumerate(zip(STATE_NAMES, STATE_UNITS, strict=True))
+        }
+        return xr.Dataset(
+            data,
+            coords={"t": ("t", self.t, {"units": "s"})},
+            attrs={"V_m_s": self.V, "method": self.method, "contact": self.contact},
+        )
 
     def contact_history(self) -> ContactHistory:
         """Contact ellipses and creep forces of the four wheels at every sample, from
