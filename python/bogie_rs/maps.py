@@ -171,26 +171,32 @@ def critical_speed_grid(
 def _in_chunks(
     total: int, run: Callable[[int, int], None], progress: bool | None, label: str
 ) -> None:
-    """Runs ``run(start, stop)`` over ``0..total`` in chunks of about 0.1 s each."""
+    """Runs ``run(start, stop)`` over ``0..total`` in chunks of about 0.1 s each.
+
+    The progress bar is created once the estimated remaining time exceeds a second (or at
+    once with ``progress=True``); with ``progress=False`` or without tqdm there is none.
+    """
     start = 0
     chunk = min(total, 256)
     update: Callable[[int], None] | None = None
+    wanted = progress is not False
     t0 = time.perf_counter()
     while start < total:
         stop = min(total, start + chunk)
         t = time.perf_counter()
         run(start, stop)  # Ctrl-C is raised here, between chunks
         elapsed = time.perf_counter() - t
-        if update is None and progress is not False:
+        if update is not None:
+            update(stop - start)
+        elif wanted:
             remaining = (time.perf_counter() - t0) / stop * (total - stop)
             if progress or remaining > 1.0:
                 update = _progress_bar(total, True, label)
+                wanted = False  # decided: a bar (counting what is done), or no tqdm
                 if update is not None:
                     update(stop)
-        elif update is not None:
-            update(stop - start)
+        per_point = elapsed / (stop - start)
         start = stop
-        per_point = elapsed / max(1, stop - (stop - chunk if stop - chunk > 0 else 0))
         chunk = int(min(max(64, _TARGET_CHUNK_SECONDS / max(per_point, 1e-9)), 1 << 16))
 
 
