@@ -8,14 +8,17 @@
 //! bialternate product is linear in `A`, `V L(A(V)) = V L0 + L1` is a 28 x 28 matrix pencil
 //! in `V`; its finite real eigenvalues contain every Hopf speed, with no speed grid.
 //!
-//! The pencil is solved as an ordinary eigenproblem after a shift: with `B = L(A(V0))`
-//! invertible and `nu` an eigenvalue of `B^-1 L0`, the roots are `V = V0 (1 - 1/nu)`
-//! (infinite roots, `nu = 0`, appear when the suspension is undamped). Candidates also
-//! include neutral saddles (`lambda, -lambda` real) and pairs off the imaginary axis;
-//! each is checked on the 8 x 8 problem, and each Hopf speed is polished with Brent's
-//! method on the real part of the crossing eigenvalue, to rounding. Stability between
-//! consecutive candidates is constant; it is decided from the spectral abscissa at the
-//! midpoint of each segment.
+//! For the second-order structure of the bogie this pencil reduces exactly to a 16 x 16
+//! one ([`reduced_hopf_pencil`]), solved after a shift as one ordinary eigenproblem; the
+//! 28 x 28 form ([`bialternate_candidates`]: with `B = L(A(V0))` invertible and `nu` an
+//! eigenvalue of `B^-1 L0`, the roots are `V = V0 (1 - 1/nu)`) is the fallback when the
+//! stiffness matrix is singular. Candidates also include neutral saddles (`lambda, -lambda`
+//! real) and pairs off the imaginary axis; each is checked on the 8 x 8 problem, and each
+//! Hopf speed is polished by Newton's method with the exact eigenvalue derivative (Brent's
+//! method on the tracked eigenvalue as the fallback), to rounding. Stability between
+//! consecutive candidates is constant; it is read from the spectral abscissa at one point
+//! of each segment, or follows from a transversal destabilising crossing out of a stable
+//! segment.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
