@@ -5,10 +5,13 @@
 //! instability", Railway Engineering 14 (2021), doi:10.47072/demiryolu.860789.
 //!
 //! Four degrees of freedom, `[y_f, y_r, psi_f, psi_r]` (lateral displacement and yaw of the
-//! front and rear wheelsets), linear creep forces, and the speed `V` entering through
-//! `1/V` creep damping. The crate computes the matrices of eqs 7-10 ([`model`]), the
-//! eigenvalues of eq 15 with a capped QR iteration ([`eigen`]), exact Hopf points and the
-//! critical speed ([`eigen::critical`]), and time responses ([`integrate`]).
+//! front and rear wheelsets), creep forces from the simplified law of eq 6 or from Kalker's
+//! linear theory on a Hertz ellipse, and the speed `V` entering through `1/V` creep
+//! damping. The crate computes the matrices of eqs 7-10 ([`model`]), the eigenvalues of
+//! eq 15 with a balanced, capped QR iteration ([`eigen`]), exact Hopf points and the
+//! critical speed ([`eigen::critical`]), the contact of eqs 11-14 ([`contact`]), the
+//! nonlinear equations of section 4 ([`nonlinear`]), time responses ([`integrate`]) and
+//! parallel sweeps and parameter grids ([`sweep`]).
 //!
 //! The numerics are free of Python; the `python` feature adds the PyO3 bindings.
 
