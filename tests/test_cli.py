@@ -101,7 +101,7 @@ def test_params_file_round_trip(capsys: pytest.CaptureFixture[str], tmp_path: Pa
         (["critical-speed", "--set", "k_x=abc"], "not a number"),
         (["critical-speed", "--v-max", "-5"], "v_max"),
         (["critical-speed", "--params", "/nonexistent/bogie.toml"], "bogie.toml"),
-        (["eigen", "--speeds", "0:10:5"], "V[0] = 0.0"),
+        (["eigen", "--speeds", "0:10:5"], "--speeds[0] = 0.0"),
         (["eigen", "--speeds", "1:2"], "START:STOP:COUNT"),
     ],
 )

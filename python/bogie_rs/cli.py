@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
+from . import __version__, _checks
 from .errors import NumericalError
 from .maps import stability_map
 from .model import eigenvalues, modal_properties
@@ -145,7 +145,7 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
 
 def _cmd_eigen(args: argparse.Namespace) -> int:
     p = _params(args)
-    speeds = _parse_speeds(args.speeds)
+    speeds = _checks.speed_array(_parse_speeds(args.speeds), "--speeds")
     lam = eigenvalues(p, speeds, contact=args.contact, hertz=args.hertz)
     freq, zeta = modal_properties(lam)
     if args.json:

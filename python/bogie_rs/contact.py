@@ -147,8 +147,12 @@ def kalker_coefficients(a_over_b: float | np.ndarray, nu: float) -> tuple:
     if np.iscomplexobj(a_over_b):
         raise TypeError("a_over_b must be real, got a complex array")
     g = np.asarray(a_over_b, dtype=np.float64)
-    if not np.all(np.isfinite(g) & (g > 0)):
-        raise ValueError("a_over_b must be finite and > 0 everywhere")
+    bad = np.flatnonzero(~(np.isfinite(g) & (g > 0)))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(
+            f"a_over_b[{i}] = {float(g.ravel()[i])!r} is invalid: it must be finite and > 0"
+        )
     out = np.array(
         [_core.kalker_coefficients(float(x), nu) for x in g.ravel()], dtype=np.float64
     ).reshape(-1, 3)

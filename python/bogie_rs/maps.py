@@ -40,7 +40,10 @@ def _axis(name: str, values: object, what: str) -> tuple[int, np.ndarray]:
         raise ValueError(f"unknown parameter name {name!r} for {what}; known: {', '.join(names)}")
     raw = np.asarray(values)
     if raw.dtype.kind not in "fiu" or raw.dtype == np.bool_:
-        raise TypeError(f"{what} for {name} must be real numbers ({BogieParams.info(name).unit})")
+        raise TypeError(
+            f"{what} for {name} must be real numbers ({BogieParams.info(name).unit}), "
+            f"got {values!r}"
+        )
     arr = np.array(raw, dtype=np.float64)  # a copy: the map must not alias the caller's array
     if arr.ndim != 1 or arr.size == 0:
         raise ValueError(f"{what} for {name} must be a non-empty 1-D array, got shape {arr.shape}")

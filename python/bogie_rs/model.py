@@ -167,7 +167,10 @@ def modal_properties(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ``-Re(lambda) / |lambda|``, -: positive for decaying modes, negative for growing
         ones (NaN for lambda = 0).
     """
-    lam = np.asarray(lam, dtype=np.complex128)
+    try:
+        lam = np.asarray(lam, dtype=np.complex128)
+    except (TypeError, ValueError):
+        raise TypeError(f"lam must be an array of complex eigenvalues (1/s), got {lam!r}") from None
     frequency = np.abs(lam.imag) / (2.0 * np.pi)
     mod = np.abs(lam)
     with np.errstate(invalid="ignore", divide="ignore"):

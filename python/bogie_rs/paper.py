@@ -558,6 +558,10 @@ class _Progress:
             print(f"[{bar}] {self.n:2d}/{self.total} {label} ({seconds:.1f} s)", file=sys.stderr)
 
 
+IMAGE_FORMATS = ("png", "svg", "pdf", "jpg", "eps")
+"""Figure formats ``bogie-rs paper --format`` accepts."""
+
+
 def _save(fig: Any, out: Path, stem: str, formats: Sequence[str]) -> list[Path]:
     paths = []
     for fmt in formats:
@@ -641,6 +645,12 @@ def write_paper_report(
     fmts = [f.strip().lower().lstrip(".") for f in formats if f.strip()]
     if not fmts:
         raise ValueError("formats must name at least one image format, e.g. png,svg")
+    unknown = [f for f in fmts if f not in IMAGE_FORMATS]
+    if unknown:
+        raise ValueError(
+            f"--format {','.join(unknown)!r} is invalid: "
+            f"image formats are {', '.join(IMAGE_FORMATS)}"
+        )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     n_grid = 7 if quick else 81

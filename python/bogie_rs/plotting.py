@@ -195,9 +195,17 @@ def plot_time_history(
     >>> br.plot_time_history([cmp.kalker, cmp.linear])          # doctest: +SKIP
     """
     plt = _pyplot()
-    sim_list: list[Simulation] = [sims] if isinstance(sims, Simulation) else list(sims)
+    if isinstance(sims, Simulation):
+        sim_list: list[Simulation] = [sims]
+    elif isinstance(sims, Sequence) and not isinstance(sims, str):
+        sim_list = list(sims)
+    else:
+        sim_list = []
     if not sim_list or not all(isinstance(s, Simulation) for s in sim_list):
-        raise TypeError("sims must be a Simulation or a non-empty sequence of Simulations")
+        raise TypeError(
+            "sims must be a Simulation or a non-empty sequence of Simulations, "
+            f"got {type(sims).__name__}"
+        )
     coords = [coordinates] if isinstance(coordinates, str) else list(coordinates)
     if not coords:
         raise ValueError("coordinates must name at least one state variable")
@@ -726,7 +734,12 @@ def plot_stability_map(
             lo, hi = lo - 1.0, hi + 1.0
         lv: np.ndarray = np.asarray(MaxNLocator(nbins=nbins).tick_values(lo, hi), dtype=float)
     else:
-        lv = np.asarray(levels, dtype=float)
+        try:
+            lv = np.asarray(levels, dtype=float)
+        except (TypeError, ValueError):
+            raise TypeError(
+                f"levels must be an int or a sequence of speeds in m/s, got {levels!r}"
+            ) from None
     if logx if logx is not None else _is_geometric(x):
         ax.set_xscale("log")
     if logy if logy is not None else _is_geometric(y):

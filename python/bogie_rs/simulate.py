@@ -264,7 +264,10 @@ def simulate(
     else:
         if np.iscomplexobj(x0):
             raise TypeError("x0 must be real (m, rad, m/s, rad/s), got a complex array")
-        state0 = np.asarray(x0, dtype=np.float64)
+        try:
+            state0 = np.asarray(x0, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"x0 must be 8 real numbers (m, rad, m/s, rad/s), got {x0!r}") from None
         if state0.shape != (8,):
             raise ValueError(
                 f"x0 must have shape (8,) [y_f, y_r, psi_f, psi_r and their rates], "

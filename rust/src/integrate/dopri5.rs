@@ -154,7 +154,10 @@ where
     while next_out <= n_out {
         if stats.accepted + stats.rejected >= opts.max_steps {
             return Err(BogieError::NoConvergence {
-                what: format!("Dormand-Prince integration (reached t = {t} s of {t_end} s)"),
+                what: format!(
+                    "Dormand-Prince integration (reached t = {t} s of {t_end} s; raise max_steps = {} or loosen rtol/atol)",
+                    opts.max_steps
+                ),
                 max_iterations: opts.max_steps,
             });
         }

@@ -1,0 +1,637 @@
+"""The refusal table of docs/errors.md, row by row (issue 6 item 1).
+
+Each row of ``REFUSED`` is one input that a public function or CLI command refuses: the
+callable, its arguments, the exception type and a regex the message must contain (the
+parameter, the offending value and the allowed range wherever the library gives them).
+Rows whose message or exception type falls short of that are marked ``xfail(strict=True)``
+with the reason, so a fix shows up as an XPASS. ``ACCEPTED`` lists physically meaningless
+but computable inputs that must be accepted. A third test keeps the function headings of
+docs/errors.md and the names used here in step.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import re
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+import pytest
+
+import bogie_rs as br
+from bogie_rs import cli, paper
+
+DOC = Path(__file__).resolve().parent.parent / "docs" / "errors.md"
+TMP = "<tmp>"
+"""Placeholder in CLI arguments, replaced by the test's ``tmp_path``."""
+
+
+class CliExit(Exception):
+    """``bogie-rs`` exited non-zero; the message is ``exit N: <stderr>``."""
+
+
+def bogie_rs_cli(*argv: str) -> int:
+    """Run ``bogie-rs ARGV`` in-process; raise :class:`CliExit` on a non-zero status."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code: Any = cli.main(list(argv))
+        except SystemExit as exc:  # argparse errors
+            code = exc.code
+    if code != 0:
+        raise CliExit(f"exit {code}: {err.getvalue().strip()}")
+    return 0
+
+
+P = br.BogieParams()
+SIM = br.simulate(P, 10.0, 0.05, 0.01)
+MAP = br.stability_map(P, "k_x", [1e6, 2e6], "k_y", [1e6, 2e6])
+MATRICES = br.system_matrices(P)
+
+
+def _bad_toml(tmp: Path, text: str) -> str:
+    path = tmp / "bad.toml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+class Row(NamedTuple):
+    name: str
+    """The docs/errors.md heading: ``bogie_rs.critical_speed``, ``bogie-rs map``."""
+    input: str
+    """What is wrong with the input, in words (also the test id)."""
+    func: Callable[..., object]
+    args: tuple[Any, ...]
+    kwargs: dict[str, Any]
+    exc: type[BaseException]
+    match: str
+    """Regex searched in ``str(exception)``."""
+
+
+def row(
+    name: str,
+    what: str,
+    func: Callable[..., object],
+    args: tuple[Any, ...],
+    kwargs: dict[str, Any] | None,
+    exc: type[BaseException],
+    match: str,
+    xfail: str | None = None,
+) -> Any:
+    r = Row(name, what, func, args, kwargs or {}, exc, match)
+    marks = [pytest.mark.xfail(strict=True, reason=xfail)] if xfail else []
+    return pytest.param(r, id=f"{name}: {what}", marks=marks)
+
+
+CS = "bogie-rs critical-speed"
+EI = "bogie-rs eigen"
+MP = "bogie-rs map"
+PA = "bogie-rs params"
+PP = "bogie-rs paper"
+VMAX = r"v_max = {} is invalid: it must be finite(?: and > 0)? \(m/s\)"
+CONTACT = r"contact = 'x' is invalid: it must be one of 'simplified', 'kalker'"
+HERTZ = r"hertz = 'x' is invalid: it must be one of 'exact', 'shabana'"
+PARAMS_TYPE = r"params must be a BogieParams \(or a dict of parameters\), got {}"
+KX_RANGE = r"parameter k_x = -1\.0 is invalid: it must be finite and >= 0 \(N/m"
+UNKNOWN = r"unknown parameter name\(s\) 'kx' \(did you mean 'k_x'\?\).*known parameters: m_f"
+
+
+def _stability_rows(name: str, func: Callable[..., object]) -> list[Any]:
+    n = f"bogie_rs.{name}"
+    return [
+        row(n, "params not a BogieParams", func, (1,), None, TypeError, PARAMS_TYPE.format("int")),
+        row(n, "params dict out of range", func, ({"k_x": -1.0},), None, ValueError, KX_RANGE),
+        row(n, "v_max = 0", func, (P, 0.0), None, ValueError, VMAX.format(r"0\.0")),
+        row(n, "v_max < 0", func, (P, -1.0), None, ValueError, VMAX.format(r"-1\.0")),
+        row(n, "v_max = nan", func, (P, math.nan), None, ValueError, VMAX.format("nan")),
+        row(n, "v_max = inf", func, (P, math.inf), None, ValueError, VMAX.format("inf")),
+        row(n, "v_max a string", func, (P, "300"), None, TypeError,
+            r"v_max must be a real number \(m/s\), got '300'"),
+        row(n, "unknown contact", func, (P,), {"contact": "x"}, ValueError, CONTACT),
+        row(n, "unknown hertz", func, (P,), {"hertz": "x"}, ValueError, HERTZ),
+    ]  # fmt: skip
+
+
+BP = "bogie_rs.BogieParams"
+LOAD = "bogie_rs.BogieParams.load"
+SIMN = "bogie_rs.simulate"
+KC = "bogie_rs.kalker_coefficients"
+GRID = "bogie_rs.critical_speed_grid"
+SMAP = "bogie_rs.stability_map"
+PEIG = "bogie_rs.plot_eigenvalues"
+PTH = "bogie_rs.plot_time_history"
+PSM = "bogie_rs.plot_stability_map"
+REPORT = "bogie_rs.paper.write_paper_report"
+
+REFUSED: list[Any] = [
+    # -- parameters ---------------------------------------------------------------------
+    row(BP, "negative stiffness", br.BogieParams, (), {"k_x": -1.0}, ValueError, KX_RANGE),
+    row(BP, "zero mass", br.BogieParams, (), {"m_f": 0.0}, ValueError,
+        r"parameter m_f = 0\.0 is invalid: it must be finite and > 0 \(kg"),
+    row(BP, "zero wheelbase", br.BogieParams, (), {"l": 0.0}, ValueError,
+        r"parameter l = 0\.0 is invalid: it must be finite and > 0 \(m"),
+    row(BP, "negative rolling radius", br.BogieParams, (), {"r0": -1.0}, ValueError,
+        r"parameter r0 = -1\.0 is invalid: it must be finite and > 0 \(m"),
+    row(BP, "negative conicity", br.BogieParams, (), {"delta0": -0.1}, ValueError,
+        r"parameter delta0 = -0\.1 is invalid: it must be finite and >= 0"),
+    row(BP, "negative adhesion", br.BogieParams, (), {"mu_x": -1.0}, ValueError,
+        r"parameter mu_x = -1\.0 is invalid: it must be finite and >= 0"),
+    row(BP, "nu = 0.5", br.BogieParams, (), {"nu": 0.5}, ValueError,
+        r"parameter nu = 0\.5 is invalid: it must be finite and in \[0, 0\.5\)"),
+    row(BP, "nan", br.BogieParams, (), {"k_x": math.nan}, ValueError,
+        r"parameter k_x = NaN is invalid: it must be finite and >= 0"),
+    row(BP, "inf", br.BogieParams, (), {"k_x": math.inf}, ValueError,
+        r"parameter k_x = inf is invalid: it must be finite and >= 0"),
+    row(BP, "int too large for a float", br.BogieParams, (), {"k_x": 10**400}, ValueError,
+        r"parameter k_x = 1000+ is invalid: it is too large for a float \(N/m, finite and >= 0\)"),
+    row(BP, "a string", br.BogieParams, (), {"k_x": "1"}, TypeError,
+        r"parameter k_x must be a real number \(N/m\), got '1' of type str"),
+    row(BP, "a bool", br.BogieParams, (), {"k_x": True}, TypeError,
+        r"parameter k_x must be a real number \(N/m\), got True of type bool"),
+    row("bogie_rs.BogieParams.replace", "unknown name", P.replace, (), {"kx": 1.0}, ValueError,
+        UNKNOWN),
+    row("bogie_rs.BogieParams.replace", "out of range", P.replace, (), {"k_x": -1.0},
+        ValueError, KX_RANGE),
+    row("bogie_rs.BogieParams.from_dict", "unknown name", br.BogieParams.from_dict,
+        ({"kx": 1.0},), None, ValueError, UNKNOWN),
+    row("bogie_rs.BogieParams.info", "unknown name", br.BogieParams.info, ("kx",), None,
+        ValueError, r"unknown parameter name\(s\) 'kx' \(did you mean 'k_x'\?\) in info\(\)"),
+    row(LOAD, "missing file", br.BogieParams.load, (f"{TMP}/missing.toml",), None,
+        FileNotFoundError, r"No such file or directory: '.*missing\.toml'"),
+    row(LOAD, "TOML syntax error", _bad_toml, (TMP, "k_x = = 1\n"), None, ValueError,
+        r"bad\.toml: not a valid TOML file: .*line 1"),
+    row(LOAD, "value out of range", _bad_toml, (TMP, "k_x = -1.0\n"), None, ValueError,
+        r"bad\.toml: " + KX_RANGE),
+    row(LOAD, "value an array", _bad_toml, (TMP, "k_x = [1.0]\n"), None, TypeError,
+        r"bad\.toml: key 'k_x' must be a number, not a table or array"),
+    row(LOAD, "value a string", _bad_toml, (TMP, "k_x = 'a'\n"), None, TypeError,
+        r"bad\.toml: parameter k_x must be a real number \(N/m\), got 'a'"),
+    row(LOAD, "unknown name", _bad_toml, (TMP, "kx = 1.0\n"), None, ValueError,
+        r"bad\.toml: " + UNKNOWN),
+    # -- linear model -------------------------------------------------------------------
+    row("bogie_rs.system_matrices", "params not a BogieParams", br.system_matrices, ("p",),
+        None, TypeError, PARAMS_TYPE.format("str")),
+    row("bogie_rs.system_matrices", "unknown contact", br.system_matrices, (P,),
+        {"contact": "x"}, ValueError, CONTACT),
+    row("bogie_rs.SystemMatrices.damping", "V = 0", MATRICES.damping, (0.0,), None, ValueError,
+        r"V = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.SystemMatrices.damping", "V = nan", MATRICES.damping, (math.nan,), None,
+        ValueError, r"V = nan is invalid: it must be finite \(m/s\)"),
+    row("bogie_rs.state_matrix", "V = 0", br.state_matrix, (P, 0.0), None, ValueError,
+        r"V = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.state_matrix", "V < 0", br.state_matrix, (P, -1.0), None, ValueError,
+        r"V = -1\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.state_matrix", "V a string", br.state_matrix, (P, "a"), None, TypeError,
+        r"V must be a real number \(m/s\), got 'a'"),
+    row("bogie_rs.state_matrix", "unknown hertz", br.state_matrix, (P, 10.0), {"hertz": "x"},
+        ValueError, HERTZ),
+    row("bogie_rs.eigenvalues", "V = 0", br.eigenvalues, (P, 0.0), None, ValueError,
+        r"V\[0\] = 0\.0 is invalid: speeds must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.eigenvalues", "one speed < 0", br.eigenvalues, (P, [1.0, -2.0]), None,
+        ValueError, r"V\[1\] = -2\.0 is invalid: speeds must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.eigenvalues", "2-D speeds", br.eigenvalues, (P, [[1.0]]), None, ValueError,
+        r"V must be a scalar or a 1-D array of speeds, got shape \(1, 1\)"),
+    row("bogie_rs.eigenvalues", "strings", br.eigenvalues, (P, ["a"]), None, TypeError,
+        r"V must contain real numbers \(m/s\), got dtype <U1"),
+    row("bogie_rs.eigenvalues", "complex speed", br.eigenvalues, (P, 1 + 1j), None, TypeError,
+        r"V must contain real numbers \(m/s\), got dtype complex128"),
+    row("bogie_rs.eigenvalues", "bool speed", br.eigenvalues, (P, True), None, TypeError,
+        r"V must contain real numbers \(m/s\), got dtype bool"),
+    row("bogie_rs.eigenvalues", "unknown contact", br.eigenvalues, (P, 10.0), {"contact": "x"},
+        ValueError, CONTACT),
+    row("bogie_rs.modal_properties", "not numbers", br.modal_properties, ("x",), None,
+        TypeError, r"lam.*'x'"),
+    # -- stability ----------------------------------------------------------------------
+    *_stability_rows("critical_speed", br.critical_speed),
+    row("bogie_rs.critical_speed", "tiny mass (Hopf pencil ill-conditioned)", br.critical_speed,
+        (br.BogieParams(m_f=1e-9),), None, br.ConvergenceError,
+        r"regular shift of the Hopf pencil on \(0, 300\] m/s did not converge"),
+    *_stability_rows("hopf_points", br.hopf_points),
+    *_stability_rows("stability_intervals", br.stability_intervals),
+    *_stability_rows("critical_mode", br.critical_mode),
+    # -- time response ------------------------------------------------------------------
+    row(SIMN, "V = 0", br.simulate, (P, 0.0, 1.0, 0.01), None, ValueError,
+        r"V = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row(SIMN, "t_end < 0", br.simulate, (P, 10.0, -1.0, 0.01), None, ValueError,
+        r"t_end = -1\.0 is invalid: it must be >= 0 \(s\)"),
+    row(SIMN, "t_end = nan", br.simulate, (P, 10.0, math.nan, 0.01), None, ValueError,
+        r"t_end = nan is invalid: it must be finite \(s\)"),
+    row(SIMN, "dt = 0", br.simulate, (P, 10.0, 1.0, 0.0), None, ValueError,
+        r"dt = 0\.0 is invalid: it must be finite and > 0 \(s\)"),
+    row(SIMN, "output too large for memory", br.simulate, (P, 10.0, 1e6, 1e-6), None, ValueError,
+        r"t_end / dt = 1000000\.0 / 1e-06 gives 1000000001001 samples, .* GiB; the limit is"),
+    row(SIMN, "unknown method", br.simulate, (P, 10.0, 1.0, 0.01), {"method": "euler"},
+        ValueError, r"method = 'euler' is invalid: it must be one of 'rk4', 'dopri5', 'analytic'"),
+    row(SIMN, "analytic with kalker", br.simulate, (P, 10.0, 1.0, 0.01),
+        {"method": "analytic", "contact": "kalker"}, ValueError,
+        r'method = "analytic" is invalid with contact = "kalker".*use "rk4" or "dopri5"'),
+    row(SIMN, "unknown contact", br.simulate, (P, 10.0, 1.0, 0.01), {"contact": "x"},
+        ValueError, CONTACT),
+    row(SIMN, "rtol = 0", br.simulate, (P, 10.0, 1.0, 0.01), {"method": "dopri5", "rtol": 0.0},
+        ValueError, r"rtol = 0\.0 is invalid: it must be finite and > 0"),
+    row(SIMN, "atol < 0", br.simulate, (P, 10.0, 1.0, 0.01), {"atol": -1.0}, ValueError,
+        r"atol = -1\.0 is invalid: it must be finite and > 0"),
+    row(SIMN, "max_steps = 0", br.simulate, (P, 10.0, 1.0, 0.01), {"max_steps": 0}, ValueError,
+        r"max_steps = 0 is invalid: it must be an integer >= 1"),
+    row(SIMN, "max_steps not an int", br.simulate, (P, 10.0, 1.0, 0.01), {"max_steps": 1.5},
+        ValueError, r"max_steps = 1\.5 is invalid: it must be an integer >= 1"),
+    row(SIMN, "x0 wrong shape", br.simulate, (P, 10.0, 1.0, 0.01), {"x0": [0.0] * 4},
+        ValueError, r"x0 must have shape \(8,\) .*got shape \(4,\)"),
+    row(SIMN, "x0 not finite", br.simulate, (P, 10.0, 1.0, 0.01),
+        {"x0": [math.nan] + [0.0] * 7}, ValueError,
+        r"x0 = \[nan, 0\.0.*\] is invalid: all entries must be finite"),
+    row(SIMN, "x0 complex", br.simulate, (P, 10.0, 1.0, 0.01), {"x0": np.zeros(8, complex)},
+        TypeError, r"x0 must be real \(m, rad, m/s, rad/s\), got a complex array"),
+    row(SIMN, "x0 strings", br.simulate, (P, 10.0, 1.0, 0.01), {"x0": ["a"] * 8}, TypeError,
+        r"x0.*'a'"),
+    row(SIMN, "dopri5 hits max_steps", br.simulate, (P, 10.0, 1.0, 0.01),
+        {"method": "dopri5", "max_steps": 1}, br.ConvergenceError,
+        r"max_steps.*1"),
+    row(SIMN, "linear response blows up", br.simulate, (P, 200.0, 100.0, 0.01), None,
+        br.NonFiniteError, r"non-finite value in the state at t = .* s .*the response blew up"),
+    row(SIMN, "kalker: yaw beyond pi/4", br.simulate, (P, 10.0, 1.0, 0.001),
+        {"contact": "kalker", "x0": [0.0, 0.0, 0.9, 0, 0, 0, 0, 0]}, br.NonFiniteError,
+        r"wheelset yaw 0\.9 rad is beyond pi/4"),
+    row(SIMN, "kalker: rolling radius <= 0", br.simulate, (P, 10.0, 1.0, 0.001),
+        {"contact": "kalker", "x0": [10.0, 0, 0, 0, 0, 0, 0, 0]}, br.NonFiniteError,
+        r"rolling radius of wheel 1 \(-1\.05 m\): the lateral displacement exceeds"),
+    row("bogie_rs.Simulation.__getitem__", "unknown state", SIM.__getitem__, ("foo",), None,
+        KeyError, r"unknown state 'foo'; known: y_f, y_r"),
+    row("bogie_rs.Simulation.save", "unknown suffix", SIM.save, (f"{TMP}/x.txt",), None,
+        ValueError, r"unknown file type '\.txt': use \.csv or \.npz"),
+    row("bogie_rs.compare_models", "params not a BogieParams", br.compare_models, (5, 10.0),
+        None, TypeError, PARAMS_TYPE.format("int")),
+    row("bogie_rs.compare_models", "V = 0", br.compare_models, (P, 0.0), None, ValueError,
+        r"V = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.compare_models", "method analytic", br.compare_models, (P, 10.0, 0.1, 0.01),
+        {"method": "analytic"}, ValueError, r'method = "analytic" is invalid with contact'),
+    row("bogie_rs.compare_models", "unknown hertz", br.compare_models, (P, 10.0, 0.1, 0.01),
+        {"hertz": "x"}, ValueError, HERTZ),
+    # -- contact ------------------------------------------------------------------------
+    row("bogie_rs.contact_patch", "Q = 0", br.contact_patch, (0.0, 0.45, 0.3), None,
+        ValueError, r"Q = 0\.0 is invalid: it must be finite and > 0 \(N\)"),
+    row("bogie_rs.contact_patch", "Q a string", br.contact_patch, ("1", 0.45, 0.3), None,
+        TypeError, r"Q must be a real number \(N\), got '1'"),
+    row("bogie_rs.contact_patch", "wheel_radius = 0", br.contact_patch, (1e5, 0.0, 0.3), None,
+        ValueError, r"wheel_radius = 0\.0 is invalid: it must be finite and > 0 \(m\)"),
+    row("bogie_rs.contact_patch", "rail_head_radius < 0", br.contact_patch, (1e5, 0.45, -0.3),
+        None, ValueError, r"rail_head_radius = -0\.3 is invalid: it must be finite and > 0"),
+    row("bogie_rs.contact_patch", "E = 0", br.contact_patch, (1e5, 0.45, 0.3, 0.0), None,
+        ValueError, r"E = 0\.0 is invalid: it must be finite and > 0 \(Pa\)"),
+    row("bogie_rs.contact_patch", "nu = 0.5", br.contact_patch, (1e5, 0.45, 0.3, 2e11, 0.5),
+        None, ValueError, r"nu = 0\.5 is invalid: it must be in \[0, 0\.5\)"),
+    row("bogie_rs.contact_patch", "nu < 0", br.contact_patch, (1e5, 0.45, 0.3, 2e11, -0.1),
+        None, ValueError, r"nu = -0\.1 is invalid: it must be in \[0, 0\.5\)"),
+    row("bogie_rs.contact_patch", "yaw beyond pi/4", br.contact_patch, (1e5, 0.45, 0.3),
+        {"yaw": 1.0}, ValueError, r"yaw = 1\.0 is invalid: it must satisfy \|yaw\| < pi/4 rad"),
+    row("bogie_rs.contact_patch", "unknown hertz", br.contact_patch, (1e5, 0.45, 0.3),
+        {"hertz": "x"}, ValueError, HERTZ),
+    row("bogie_rs.hertz_coefficients", "theta = 0", br.hertz_coefficients, (0.0,), None,
+        ValueError, r"theta = 0 is invalid: it must be in \(0, pi/2\] rad"),
+    row("bogie_rs.hertz_coefficients", "theta > pi/2", br.hertz_coefficients, (2.0,), None,
+        ValueError, r"theta = 2 is invalid: it must be in \(0, pi/2\] rad"),
+    row("bogie_rs.hertz_coefficients", "theta > pi/2 (shabana)", br.hertz_coefficients,
+        (2.0, "shabana"), None, ValueError, r"theta = 2 is invalid: it must be in \(0, pi/2\]"),
+    row("bogie_rs.hertz_coefficients", "theta = nan", br.hertz_coefficients, (math.nan,), None,
+        ValueError, r"theta = nan is invalid: it must be finite \(rad\)"),
+    row("bogie_rs.hertz_coefficients", "unknown hertz", br.hertz_coefficients, (1.0, "x"),
+        None, ValueError, HERTZ),
+    row(KC, "a_over_b = 0", br.kalker_coefficients, (0.0, 0.3), None, ValueError,
+        r"a_over_b = 0\.0 is invalid: it must be finite and > 0"),
+    row(KC, "an a_over_b < 0 in an array", br.kalker_coefficients, ([1.0, -1.0], 0.3), None,
+        ValueError, r"a_over_b.*-1\.0.*> 0"),
+    row(KC, "complex a_over_b array", br.kalker_coefficients, (np.array([1 + 1j]), 0.3), None,
+        TypeError, r"a_over_b must be real, got a complex array"),
+    row(KC, "nu > 0.5", br.kalker_coefficients, (1.0, 0.6), None, ValueError,
+        r"nu = 0\.6 is invalid: it must be finite and in \[0, 0\.5\]"),
+    row(KC, "nu < 0", br.kalker_coefficients, (1.0, -1.0), None, ValueError,
+        r"nu = -1 is invalid: it must be finite and in \[0, 0\.5\]"),
+    row(KC, "nu = nan", br.kalker_coefficients, (1.0, math.nan), None, ValueError,
+        r"nu = nan is invalid: it must be finite"),
+    row("bogie_rs.linearised_creep", "params not a BogieParams", br.linearised_creep, (1,),
+        None, TypeError, PARAMS_TYPE.format("int")),
+    row("bogie_rs.linearised_creep", "unknown hertz", br.linearised_creep, (P, "x"), None,
+        ValueError, HERTZ),
+    row("bogie_rs.mu_from_contact", "params not a BogieParams", br.mu_from_contact, ([],),
+        None, TypeError, PARAMS_TYPE.format("list")),
+    row("bogie_rs.mu_from_contact", "unknown hertz", br.mu_from_contact, (P, "x"), None,
+        ValueError, HERTZ),
+    # -- maps ---------------------------------------------------------------------------
+    row(GRID, "params not a BogieParams", br.critical_speed_grid, (None, {"k_x": [1.0]}), None,
+        TypeError, PARAMS_TYPE.format("NoneType")),
+    row(GRID, "no axes", br.critical_speed_grid, (P, {}), None, ValueError,
+        r"axes must name at least one parameter"),
+    row(GRID, "unknown axis name", br.critical_speed_grid, (P, {"kx": [1.0]}), None, ValueError,
+        r"unknown parameter name 'kx' for values; known: m_f"),
+    row(GRID, "empty axis", br.critical_speed_grid, (P, {"k_x": []}), None, ValueError,
+        r"values for k_x must be a non-empty 1-D array, got shape \(0,\)"),
+    row(GRID, "2-D axis", br.critical_speed_grid, (P, {"k_x": [[1.0]]}), None, ValueError,
+        r"values for k_x must be a non-empty 1-D array, got shape \(1, 1\)"),
+    row(GRID, "axis of strings", br.critical_speed_grid, (P, {"k_x": ["a"]}), None, TypeError,
+        r"values for k_x must be real numbers \(N/m\).*'a'"),
+    row(GRID, "axis value nan", br.critical_speed_grid, (P, {"k_x": [math.nan]}), None,
+        ValueError, r"values\[0\] = .*nan.* for k_x is not finite"),
+    row(GRID, "axis value out of range", br.critical_speed_grid, (P, {"k_x": [-1.0]}), None,
+        ValueError, KX_RANGE),
+    row(GRID, "v_max = 0", br.critical_speed_grid, (P, {"k_x": [1.0]}), {"v_max": 0.0},
+        ValueError, VMAX.format(r"0\.0")),
+    row(GRID, "unknown contact", br.critical_speed_grid, (P, {"k_x": [1.0]}), {"contact": "x"},
+        ValueError, CONTACT),
+    row(GRID, "client not a dask Client", br.critical_speed_grid, (P, {"k_x": [1.0]}),
+        {"client": 3}, TypeError, r"client must be a dask\.distributed\.Client, got int"),
+    row("bogie_rs.critical_speeds", "a set not a BogieParams", br.critical_speeds, ([P, 3],),
+        None, TypeError, PARAMS_TYPE.format("int")),
+    row("bogie_rs.critical_speeds", "v_max < 0", br.critical_speeds, ([P],), {"v_max": -1.0},
+        ValueError, VMAX.format(r"-1\.0")),
+    row("bogie_rs.critical_speeds", "unknown hertz", br.critical_speeds, ([P],), {"hertz": "x"},
+        ValueError, HERTZ),
+    row("bogie_rs.critical_speeds", "client not a dask Client", br.critical_speeds, ([P],),
+        {"client": "x"}, TypeError, r"client must be a dask\.distributed\.Client, got str"),
+    row(SMAP, "same parameter twice", br.stability_map, (P, "k_x", [1.0], "k_x", [2.0]), None,
+        ValueError, r"x_name and y_name must differ, got 'k_x' twice"),
+    row(SMAP, "unknown name", br.stability_map, (P, "kx", [1.0], "k_y", [2.0]), None,
+        ValueError, r"unknown parameter name 'kx' for x_values; known: m_f"),
+    row(SMAP, "empty values", br.stability_map, (P, "k_x", [], "k_y", [2.0]), None, ValueError,
+        r"x_values for k_x must be a non-empty 1-D array, got shape \(0,\)"),
+    row(SMAP, "value nan", br.stability_map, (P, "k_x", [1.0], "k_y", [math.nan]), None,
+        ValueError, r"y_values\[0\] = .*nan.* for k_y is not finite"),
+    row(SMAP, "value out of range", br.stability_map, (P, "k_x", [-1.0], "k_y", [1.0]), None,
+        ValueError, KX_RANGE),
+    row(SMAP, "v_max = 0", br.stability_map, (P, "k_x", [1.0], "k_y", [1.0]), {"v_max": 0.0},
+        ValueError, VMAX.format(r"0\.0")),
+    row("bogie_rs.StabilityMap.save", "unknown suffix", MAP.save, (f"{TMP}/m.txt",), None,
+        ValueError, r"unknown map file type '\.txt': use \.npz or \.csv"),
+    # -- plotting -----------------------------------------------------------------------
+    row(PTH, "sims not Simulations", br.plot_time_history, (3,), None, TypeError,
+        r"sims must be a Simulation or a non-empty sequence of Simulations"),
+    row(PTH, "no sims", br.plot_time_history, ([],), None, TypeError,
+        r"sims must be a Simulation or a non-empty sequence of Simulations"),
+    row(PTH, "no coordinates", br.plot_time_history, (SIM,), {"coordinates": ()}, ValueError,
+        r"coordinates must name at least one state variable"),
+    row(PTH, "unknown coordinate", br.plot_time_history, (SIM,), {"coordinates": ("foo",)},
+        ValueError, r"unknown coordinate 'foo'; known: y_f"),
+    row(PTH, "labels of wrong length", br.plot_time_history, (SIM,), {"labels": ["a", "b"]},
+        ValueError, r"labels has 2 entries for 1 simulations"),
+    row(PTH, "styles of wrong length", br.plot_time_history, (SIM,), {"styles": [{}, {}]},
+        ValueError, r"styles has 2 entries for 1 simulations"),
+    row("bogie_rs.track_modes", "speed = 0", br.track_modes, (P, [0.0, 1.0]), None, ValueError,
+        r"speeds\[0\] = 0\.0 is invalid: speeds must be finite and > 0 \(m/s\)"),
+    row("bogie_rs.track_modes", "2-D speeds", br.track_modes, (P, [[1.0]]), None, ValueError,
+        r"speeds must be a scalar or a 1-D array of speeds, got shape \(1, 1\)"),
+    row("bogie_rs.track_modes", "params not a BogieParams", br.track_modes, (1, [1.0]), None,
+        TypeError, PARAMS_TYPE.format("int")),
+    row("bogie_rs.track_modes", "unknown contact", br.track_modes, (P, [1.0]),
+        {"contact": "x"}, ValueError, CONTACT),
+    row(PEIG, "unknown kind", br.plot_eigenvalues, (P, [1.0, 2.0]), {"kind": "x"}, ValueError,
+        r"kind = 'x' is invalid: it must be one of 'real', 'frequency', 'damping', 'all'"),
+    row(PEIG, "unknown yscale", br.plot_eigenvalues, (P, [1.0, 2.0]), {"yscale": "log"},
+        ValueError, r"yscale = 'log' is invalid: it must be one of 'auto', 'linear', 'symlog'"),
+    row(PEIG, "speed < 0", br.plot_eigenvalues, (P, [-1.0]), None, ValueError,
+        r"speeds\[0\] = -1\.0 is invalid: speeds must be finite and > 0 \(m/s\)"),
+    row(PEIG, "params not a BogieParams", br.plot_eigenvalues, ("x", [1.0]), None, TypeError,
+        PARAMS_TYPE.format("str")),
+    row("bogie_rs.plot_mode_shape", "mode not a CriticalMode", br.plot_mode_shape, (1,), None,
+        TypeError, r"mode must be a CriticalMode, got int"),
+    row(PSM, "m not a StabilityMap", br.plot_stability_map, (1,), None, TypeError,
+        r"m must be a StabilityMap, got int"),
+    row(PSM, "unknown cmap", br.plot_stability_map, (MAP,), {"cmap": "nope"}, ValueError,
+        r"'nope' is not a valid value for cmap"),
+    row(PSM, "levels a string", br.plot_stability_map, (MAP,), {"levels": "x"}, TypeError,
+        r"levels.*'x'"),
+    # -- paper --------------------------------------------------------------------------
+    row(REPORT, "params not a BogieParams", paper.write_paper_report, (TMP, 1), None,
+        TypeError, r"params must be a BogieParams, got int"),
+    row(REPORT, "no formats", paper.write_paper_report, (TMP, P), {"formats": []}, ValueError,
+        r"formats must name at least one image format"),
+    row("bogie_rs.paper.measure_trends", "figure not 5-10", paper.measure_trends, (3, MAP),
+        None, ValueError, r"figure 3 is not a stability map \(5-10\)"),
+    # -- CLI ----------------------------------------------------------------------------
+    row(CS, "--v-max 0", bogie_rs_cli, ("critical-speed", "--v-max", "0"), None, CliExit,
+        r"exit 2: bogie-rs: error: v_max = 0\.0 is invalid: it must be finite and > 0"),
+    row(CS, "--v-max not a number", bogie_rs_cli, ("critical-speed", "--v-max", "abc"), None,
+        CliExit, r"exit 2: .*argument --v-max: invalid float value: 'abc'"),
+    row(CS, "--set without =", bogie_rs_cli, ("critical-speed", "--set", "k_x"), None, CliExit,
+        r"exit 2: bogie-rs: error: --set 'k_x': expected NAME=VALUE"),
+    row(CS, "--set value not a number", bogie_rs_cli, ("critical-speed", "--set", "k_x=abc"),
+        None, CliExit, r"exit 2: bogie-rs: error: --set 'k_x=abc': 'abc' is not a number"),
+    row(CS, "--set out of range", bogie_rs_cli, ("critical-speed", "--set", "k_x=-1"), None,
+        CliExit, r"exit 2: bogie-rs: error: " + KX_RANGE),
+    row(CS, "--set unknown name", bogie_rs_cli, ("critical-speed", "--set", "kx=1"), None,
+        CliExit, r"exit 2: bogie-rs: error: " + UNKNOWN),
+    row(CS, "--params missing file", bogie_rs_cli,
+        ("critical-speed", "--params", f"{TMP}/missing.toml"), None, CliExit,
+        r"exit 2: bogie-rs: error: .*No such file or directory: '.*missing\.toml'"),
+    row(CS, "--contact unknown", bogie_rs_cli, ("critical-speed", "--contact", "x"), None,
+        CliExit, r"exit 2: .*argument --contact: invalid choice: 'x' \(choose from"),
+    row(CS, "--hertz unknown", bogie_rs_cli, ("critical-speed", "--hertz", "x"), None, CliExit,
+        r"exit 2: .*argument --hertz: invalid choice: 'x' \(choose from"),
+    row(CS, "numerical failure", bogie_rs_cli, ("critical-speed", "--set", "m_f=1e-9"), None,
+        CliExit, r"exit 3: bogie-rs: numerical failure: .*did not converge"),
+    row(EI, "--speeds malformed", bogie_rs_cli, ("eigen", "--speeds", "1:2"), None, CliExit,
+        r"exit 2: bogie-rs: error: --speeds '1:2': expected START:STOP:COUNT"),
+    row(EI, "--speeds count 0", bogie_rs_cli, ("eigen", "--speeds", "1:2:0"), None, CliExit,
+        r"exit 2: bogie-rs: error: --speeds '1:2:0': expected START:STOP:COUNT"),
+    row(EI, "--speeds not numbers", bogie_rs_cli, ("eigen", "--speeds", "a"), None, CliExit,
+        r"exit 2: bogie-rs: error: --speeds 'a': expected START:STOP:COUNT"),
+    row(EI, "--speeds starting with '-'", bogie_rs_cli, ("eigen", "--speeds", "-1,2"), None,
+        CliExit, r"exit 2: .*argument --speeds: expected one argument"),
+    row(EI, "--speeds 0", bogie_rs_cli, ("eigen", "--speeds", "0"), None, CliExit,
+        r"exit 2: .*--speeds.*0\.0.*> 0"),
+    row(MP, "--x malformed", bogie_rs_cli, ("map", "--x", "k_x:1:2", "--y", "k_y:1:2:2"), None,
+        CliExit, r"exit 2: bogie-rs: error: --x 'k_x:1:2': expected NAME:START:STOP:COUNT"),
+    row(MP, "--x unknown scale", bogie_rs_cli,
+        ("map", "--x", "k_x:1:2:2:foo", "--y", "k_y:1:2:2"), None, CliExit,
+        r"exit 2: bogie-rs: error: --x 'k_x:1:2:2:foo': expected NAME:START:STOP:COUNT\[:log\]"),
+    row(MP, "--x log axis from 0", bogie_rs_cli,
+        ("map", "--x", "k_x:0:2:2:log", "--y", "k_y:1:2:2"), None, CliExit,
+        r"exit 2: bogie-rs: error: --x 'k_x:0:2:2:log': a log axis needs START and STOP > 0"),
+    row(MP, "--x unknown name", bogie_rs_cli, ("map", "--x", "kx:1:2:2", "--y", "k_y:1:2:2"),
+        None, CliExit, r"exit 2: bogie-rs: error: unknown parameter name 'kx' for x_values"),
+    row(MP, "--x and --y the same", bogie_rs_cli,
+        ("map", "--x", "k_x:1:2:2", "--y", "k_x:1:2:2"), None, CliExit,
+        r"exit 2: bogie-rs: error: x_name and y_name must differ, got 'k_x' twice"),
+    row(MP, "--x value out of range", bogie_rs_cli,
+        ("map", "--x", "k_x:-1:2:2", "--y", "k_y:1:2:2"), None, CliExit,
+        r"exit 2: bogie-rs: error: " + KX_RANGE),
+    row(MP, "--out unknown suffix", bogie_rs_cli,
+        ("map", "--x", "k_x:1:2:2", "--y", "k_y:1:2:2", "--out", f"{TMP}/m.txt"), None,
+        CliExit, r"exit 2: bogie-rs: error: --out '.*m\.txt': the file name must end in \.csv"),
+    row(MP, "--v-max < 0", bogie_rs_cli,
+        ("map", "--x", "k_x:1:2:2", "--y", "k_y:1:2:2", "--v-max", "-1"), None, CliExit,
+        r"exit 2: bogie-rs: error: v_max = -1\.0 is invalid: it must be finite and > 0"),
+    row(MP, "--x missing", bogie_rs_cli, ("map", "--y", "k_y:1:2:2"), None, CliExit,
+        r"exit 2: .*the following arguments are required: --x"),
+    row(PA, "--default with --set", bogie_rs_cli, ("params", "--default", "--set", "k_x=1"),
+        None, CliExit, r"exit 2: bogie-rs: error: --default .* excludes --params and --set"),
+    row(PA, "--set out of range", bogie_rs_cli, ("params", "--set", "k_x=-1"), None, CliExit,
+        r"exit 2: bogie-rs: error: " + KX_RANGE),
+    row(PP, "--out missing", bogie_rs_cli, ("paper",), None, CliExit,
+        r"exit 2: .*the following arguments are required: --out"),
+    row(PP, "--format empty", bogie_rs_cli, ("paper", "--out", TMP, "--format", ","), None,
+        CliExit, r"exit 2: bogie-rs: error: formats must name at least one image format"),
+    row(PP, "--format unknown", bogie_rs_cli,
+        ("paper", "--out", TMP, "--quick", "--format", "foo"), None, CliExit,
+        r"exit 2: .*--format.*'foo'"),
+    row("bogie-rs", "unknown command", bogie_rs_cli, ("nonsense",), None, CliExit,
+        r"exit 2: .*argument COMMAND: invalid choice: 'nonsense'"),
+]  # fmt: skip
+
+
+def _fill(value: Any, tmp: Path) -> Any:
+    if isinstance(value, str) and TMP in value:
+        return value.replace(TMP, str(tmp))
+    return value
+
+
+@pytest.mark.parametrize("r", REFUSED)
+def test_refused(r: Row, tmp_path: Path) -> None:
+    args = tuple(_fill(a, tmp_path) for a in r.args)
+    if r.func is _bad_toml:  # write the file, then load it
+        path = _bad_toml(tmp_path, args[1])
+        func: Callable[..., object] = br.BogieParams.load
+        args = (path,)
+    else:
+        func = r.func
+    with pytest.raises(BaseException) as info:
+        func(*args, **{k: _fill(v, tmp_path) for k, v in r.kwargs.items()})
+    assert type(info.value) is r.exc, f"{type(info.value).__name__}: {info.value}"
+    message = str(info.value.args[0]) if isinstance(info.value, KeyError) else str(info.value)
+    assert re.search(r.match, message, re.DOTALL), message
+
+
+class Accepted(NamedTuple):
+    input: str
+    func: Callable[..., object]
+    args: tuple[Any, ...]
+    kwargs: dict[str, Any]
+    check: Callable[[Any], bool]
+    """True if the result is the finite (or documented) value."""
+
+
+def _finite_positive(x: Any) -> bool:
+    return bool(math.isfinite(x) and x > 0)
+
+
+def _all_finite(x: Any) -> bool:
+    return bool(np.all(np.isfinite(x)))
+
+
+def _sim_finite(s: Any) -> bool:
+    return bool(np.all(np.isfinite(s.y)))
+
+
+def _divergent(p: br.BogieParams) -> dict[str, Any]:
+    return {
+        "vcr": br.critical_speed(p),
+        "mode": br.critical_mode(p),
+        "intervals": br.stability_intervals(p),
+    }
+
+
+def _accept(
+    what: str,
+    func: Callable[..., object],
+    args: Sequence[Any],
+    kwargs: dict[str, Any] | None,
+    check: Callable[[Any], bool],
+) -> Any:
+    return pytest.param(Accepted(what, func, tuple(args), kwargs or {}, check), id=what)
+
+
+BIG_K = P.replace(k_y=100 * P.k_y)
+
+ACCEPTED: list[Any] = [
+    _accept("k_x = 0", br.critical_speed, [br.BogieParams(k_x=0.0)], None, _finite_positive),
+    _accept("k_y = 0", br.critical_speed, [br.BogieParams(k_y=0.0)], None, _finite_positive),
+    _accept("k_s = 0", br.critical_speed, [br.BogieParams(k_s=0.0)], None, _finite_positive),
+    _accept("K_b = 0", br.critical_speed, [br.BogieParams(K_b=0.0)], None, _finite_positive),
+    _accept("all stiffnesses 0: V_cr = 0", br.critical_speed,
+            [br.BogieParams(k_x=0.0, k_y=0.0, k_s=0.0, K_b=0.0)], None, lambda v: v == 0.0),
+    _accept("all dampings 0", br.critical_speed, [br.BogieParams(c_x=0.0, c_y=0.0, c_s=0.0)],
+            None, _finite_positive),
+    _accept("1 mm wheelbase", br.critical_speed, [br.BogieParams(l=1e-3)], None,
+            _finite_positive),
+    _accept("1 mm wheelbase, kalker", br.critical_speed, [br.BogieParams(l=1e-3)],
+            {"contact": "kalker"}, _finite_positive),
+    _accept("1 mm wheelbase, simulate", br.simulate, [br.BogieParams(l=1e-3), 10.0, 0.5, 1e-3],
+            None, _sim_finite),
+    _accept("s_a = 0", br.critical_speed, [br.BogieParams(s_a=0.0)], None, _finite_positive),
+    _accept("delta0 = 0: V_cr = inf", br.critical_speed, [br.BogieParams(delta0=0.0)], None,
+            lambda v: v == math.inf),
+    _accept("delta0 = 0: no critical mode", br.critical_mode, [br.BogieParams(delta0=0.0)],
+            None, lambda m: m is None),
+    _accept("delta0 = 0, kalker simulate", br.simulate,
+            [br.BogieParams(delta0=0.0), 10.0, 0.5, 1e-3], {"contact": "kalker"}, _sim_finite),
+    _accept("mu_x = mu_y = 0: V_cr = inf", br.critical_speed,
+            [br.BogieParams(mu_x=0.0, mu_y=0.0)], None, lambda v: v == math.inf),
+    _accept("mu_x = mu_y = 0, kalker (mu unused)", br.critical_speed,
+            [br.BogieParams(mu_x=0.0, mu_y=0.0)], {"contact": "kalker"}, _finite_positive),
+    _accept("nu = 0", br.critical_speed, [br.BogieParams(nu=0.0)], {"contact": "kalker"},
+            _finite_positive),
+    _accept("E = 1 Pa, kalker: V_cr = inf", br.critical_speed, [br.BogieParams(E=1.0)],
+            {"contact": "kalker"}, lambda v: v == math.inf),
+    _accept("det K < 0: V_cr = 0, no mode, unstable everywhere", _divergent, [BIG_K], None,
+            lambda d: d["vcr"] == 0.0 and d["mode"] is None
+            and d["intervals"] == [(0.0, br.stability.DEFAULT_V_MAX)]),
+    _accept("eigenvalues at 1e-9 m/s", br.eigenvalues, [P, 1e-9], None, _all_finite),
+    _accept("eigenvalues of no speeds", br.eigenvalues, [P, []], None,
+            lambda a: a.shape == (0, 8)),
+    _accept("critical_speeds of no sets", br.critical_speeds, [[]], None, lambda a: a.size == 0),
+    _accept("simulate t_end = 0", br.simulate, [P, 10.0, 0.0, 1e-3], None,
+            lambda s: s.y.shape == (1, 8)),
+    _accept("contact_patch with equal radii (circle)", br.contact_patch, [1e5, 0.3, 0.3], None,
+            lambda c: math.isclose(c.a, c.b)),
+    _accept("contact_patch with a 1e9 m wheel", br.contact_patch, [1e5, 1e9, 0.3], None,
+            lambda c: math.isfinite(c.a) and math.isfinite(c.b)),
+    _accept("hertz_coefficients at theta = 1e-9", br.hertz_coefficients, [1e-9], None,
+            _all_finite),
+    _accept("kalker_coefficients at a/b = 1e-6 (clamped)", br.kalker_coefficients,
+            [1e-6, 0.3], None, _all_finite),
+    _accept("kalker_coefficients at nu = 0.5", br.kalker_coefficients, [1.0, 0.5], None,
+            _all_finite),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("a", ACCEPTED)
+def test_accepted(a: Accepted) -> None:
+    result = a.func(*a.args, **a.kwargs)
+    assert a.check(result), repr(result)
+
+
+def _doc_headings() -> set[str]:
+    text = DOC.read_text(encoding="utf-8")
+    return {m.group(1).strip("` ") for m in re.finditer(r"^### (.+)$", text, re.MULTILINE)}
+
+
+def test_doc_headings_match_rows() -> None:
+    names = {p.values[0].name for p in REFUSED}
+    headings = _doc_headings()
+    assert names - headings == set(), "rows without a heading in docs/errors.md"
+    assert headings - names == set(), "headings in docs/errors.md without test rows"
+
+
+def _first_cells(section: str) -> set[str]:
+    """The first column of the table rows in a piece of markdown."""
+    return {line.split("|")[1].strip() for line in section.splitlines() if line.startswith("|")}
+
+
+def test_doc_rows_match() -> None:
+    """Every test row appears in the docs table under its heading (by its input text)."""
+    text = DOC.read_text(encoding="utf-8")
+    sections = {
+        m.group(1).strip("` "): m.group(2)
+        for m in re.finditer(r"^### (.+)\n((?:(?!##).*\n?)*)", text, re.MULTILINE)
+    }
+    missing = [
+        f"{p.values[0].name}: {p.values[0].input}"
+        for p in REFUSED
+        if p.values[0].input not in _first_cells(sections[p.values[0].name])
+    ]
+    assert missing == [], "test rows missing from docs/errors.md"
+    accepted = re.search(r"^## Accepted.*?$(.*?)(?=^## )", text, re.MULTILINE | re.DOTALL)
+    assert accepted is not None
+    assert {p.values[0].input for p in ACCEPTED} <= _first_cells(accepted.group(1))
