@@ -269,6 +269,16 @@ def _parameter_help() -> str:
     return "\n".join(lines)
 
 
+def _add_v_max(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--v-max",
+        type=float,
+        default=DEFAULT_V_MAX,
+        metavar="V",
+        help="upper end of the speed range, m/s (default %(default)s)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (exposed for documentation and tests)."""
     common = argparse.ArgumentParser(add_help=False)
@@ -310,13 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Exact critical speed (no speed grid), hunting frequency, which wheelset "
         "leads the critical mode, every Hopf point and the unstable speed ranges.",
     )
-    cs.add_argument(
-        "--v-max",
-        type=float,
-        default=DEFAULT_V_MAX,
-        metavar="V",
-        help="upper end of the speed range, m/s (default %(default)s)",
-    )
+    _add_v_max(cs)
     cs.add_argument("--json", action="store_true", help="print JSON instead of text")
     cs.set_defaults(func=_cmd_critical_speed)
 
@@ -348,13 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="NAME:START:STOP:COUNT[:log], e.g. k_x:1e5:1e7:200:log",
     )
     mp.add_argument("--y", required=True, metavar="AXIS", help="second axis, same form")
-    mp.add_argument(
-        "--v-max",
-        type=float,
-        default=DEFAULT_V_MAX,
-        metavar="V",
-        help="upper end of the speed range, m/s (default %(default)s)",
-    )
+    _add_v_max(mp)
     mp.add_argument("--out", metavar="FILE", help="write the map to FILE (.csv or .npz)")
     mp.set_defaults(func=_cmd_map)
 
