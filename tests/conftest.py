@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 import os
+import threading
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -115,3 +117,25 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 def default_params() -> BogieParams:
     """The shipped default set."""
     return BogieParams()
+
+
+def run_in_threads(work: Callable[[int], None], n: int, timeout: float = 120.0) -> None:
+    """Runs ``work(0) ... work(n - 1)`` in ``n`` threads released together by a barrier;
+    fails if a thread raises or is still running after ``timeout`` seconds."""
+    barrier = threading.Barrier(n)
+    errors: list[BaseException] = []
+
+    def run(i: int) -> None:
+        try:
+            barrier.wait(timeout=30)
+            work(i)
+        except BaseException as exc:  # reported below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(n)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=timeout)
+    assert not any(t.is_alive() for t in threads)
+    assert not errors, errors

@@ -5,11 +5,10 @@ from __future__ import annotations
 import subprocess
 import sys
 import textwrap
-import threading
 
 import numpy as np
 import pytest
-from conftest import random_param_sets
+from conftest import random_param_sets, run_in_threads
 
 import bogie_rs as br
 import bogie_rs.errors
@@ -92,27 +91,13 @@ def test_eigenvalues_from_four_threads_equal_serial_calls() -> None:
     serial = [br.eigenvalues(p, speeds) for p in sets]
     scalar_serial = [[br.eigenvalues(p, float(V)) for V in speeds[::400]] for p in sets]
     results: list[list[np.ndarray]] = [[] for _ in sets]
-    errors: list[BaseException] = []
-    barrier = threading.Barrier(len(sets))
 
     def work(i: int) -> None:
-        try:
-            barrier.wait(timeout=30)
-            for _ in range(5):
-                results[i].append(br.eigenvalues(sets[i], speeds))
-                results[i].append(
-                    np.array([br.eigenvalues(sets[i], float(V)) for V in speeds[::400]])
-                )
-        except BaseException as exc:  # reported below
-            errors.append(exc)
+        for _ in range(5):
+            results[i].append(br.eigenvalues(sets[i], speeds))
+            results[i].append(np.array([br.eigenvalues(sets[i], float(V)) for V in speeds[::400]]))
 
-    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(sets))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not any(t.is_alive() for t in threads)
-    assert not errors, errors
+    run_in_threads(work, len(sets))
     for i in range(len(sets)):
         assert len(results[i]) == 10
         for k in range(0, 10, 2):
@@ -124,19 +109,10 @@ def test_critical_speed_from_four_threads_equals_serial_calls() -> None:
     sets = random_param_sets(seed=405, n=8)
     serial = [br.stability_intervals(p) for p in sets]
     results: dict[int, list[tuple[float, float]]] = {}
-    errors: list[BaseException] = []
 
-    def work(indices: range) -> None:
-        try:
-            for i in indices:
-                results[i] = br.stability_intervals(sets[i])
-        except BaseException as exc:  # reported below
-            errors.append(exc)
+    def work(k: int) -> None:
+        for i in range(k, 8, 4):
+            results[i] = br.stability_intervals(sets[i])
 
-    threads = [threading.Thread(target=work, args=(range(k, 8, 4),)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not errors, errors
+    run_in_threads(work, 4)
     assert [results[i] for i in range(8)] == serial

@@ -11,7 +11,6 @@ import signal
 import subprocess
 import sys
 import textwrap
-import threading
 import time
 import types
 from collections.abc import Callable, Sequence
@@ -19,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import VARIED_PARAMETERS, random_param_sets
+from conftest import VARIED_PARAMETERS, random_param_sets, run_in_threads
 from param_sets import NARROW_SET, WINDOW_SET
 
 import bogie_rs as br
@@ -767,26 +766,14 @@ def run_job(job: tuple[str, np.ndarray, str, np.ndarray, str]) -> np.ndarray:
 def test_concurrent_maps_equal_serial_maps() -> None:
     serial = [run_job(job) for job in CONCURRENT_JOBS]
     results: list[list[np.ndarray]] = [[] for _ in CONCURRENT_JOBS]
-    errors: list[BaseException] = []
-    barrier = threading.Barrier(len(CONCURRENT_JOBS))
 
     def worker(k: int) -> None:
-        try:
-            barrier.wait(timeout=30)
-            for _ in range(3):
-                results[k].append(run_job(CONCURRENT_JOBS[k]))
-                # also the same map as another thread at the same time
-                results[k].append(run_job(CONCURRENT_JOBS[0]))
-        except BaseException as exc:  # reported below
-            errors.append(exc)
+        for _ in range(3):
+            results[k].append(run_job(CONCURRENT_JOBS[k]))
+            # also the same map as another thread at the same time
+            results[k].append(run_job(CONCURRENT_JOBS[0]))
 
-    threads = [threading.Thread(target=worker, args=(k,)) for k in range(len(CONCURRENT_JOBS))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not any(t.is_alive() for t in threads)
-    assert not errors, errors
+    run_in_threads(worker, len(CONCURRENT_JOBS))
     for k, got in enumerate(results):
         assert len(got) == 6
         for n, vcr in enumerate(got):
