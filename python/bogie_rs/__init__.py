@@ -46,6 +46,7 @@ from .plotting import (  # matplotlib is imported only when a plot function is c
     plot_time_history,
     track_modes,
 )
+from .sensitivity import Sensitivities, SensitivityError, SensitivityRow, sensitivities
 from .simulate import DEFAULT_X0, ContactHistory, Simulation, simulate
 from .stability import (
     CriticalMode,
@@ -72,6 +73,9 @@ __all__ = [
     "NonFiniteError",
     "NumericalError",
     "ParameterInfo",
+    "Sensitivities",
+    "SensitivityError",
+    "SensitivityRow",
     "Simulation",
     "StabilityMap",
     "SystemMatrices",
@@ -93,6 +97,7 @@ __all__ = [
     "plot_mode_shape",
     "plot_stability_map",
     "plot_time_history",
+    "sensitivities",
     "simulate",
     "stability_intervals",
     "stability_map",

@@ -28,6 +28,7 @@ __all__ = [
     "linearised_creep",
     "mode_shape",
     "param_table",
+    "sensitivities",
     "simulate",
     "stability_analysis",
     "state_matrix",
@@ -132,6 +133,14 @@ def mode_shape(
     params: npt.NDArray[np.float64], v: float, re: float, im: float, contact: str, hertz: str
 ) -> npt.NDArray[np.complex128]:
     """(8,) eigenvector of A(V) for the eigenvalue re + i im, largest entry 1."""
+
+def sensitivities(
+    params: npt.NDArray[np.float64], v_max: float, contact: str, hertz: str
+) -> tuple[str, str, float, float, float, list[float], list[float]]:
+    """(status, message, V_cr, Re lambda, Im lambda, dV_cr/dp (22,), df/dp (22,)).
+
+    status is "" when defined, else "stable", "unstable_at_low_speed", "not_hopf",
+    "simultaneous_crossing", "tangential" or "defective" (message says why)."""
 
 def simulate(
     params: npt.NDArray[np.float64],

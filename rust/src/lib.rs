@@ -10,12 +10,14 @@
 //! damping. The crate computes the matrices of eqs 7-10 ([`model`]), the eigenvalues of
 //! eq 15 with a balanced, capped QR iteration ([`eigen`]), exact Hopf points and the
 //! critical speed ([`eigen::critical`]), the contact of eqs 11-14 ([`contact`]), the
-//! nonlinear equations of section 4 ([`nonlinear`]), time responses ([`integrate`]) and
+//! nonlinear equations of section 4 ([`nonlinear`]), exact critical-speed sensitivities
+//! ([`sensitivity`], with the dual numbers of [`dual`]), time responses ([`integrate`]) and
 //! parallel sweeps and parameter grids ([`sweep`]).
 //!
 //! The numerics are free of Python; the `python` feature adds the PyO3 bindings.
 
 pub mod contact;
+pub mod dual;
 pub mod eigen;
 pub mod error;
 pub mod integrate;
@@ -23,6 +25,7 @@ pub mod model;
 pub mod nonlinear;
 pub mod params;
 pub mod roots;
+pub mod sensitivity;
 pub mod sweep;
 
 #[cfg(feature = "python")]

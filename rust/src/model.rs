@@ -10,7 +10,8 @@
 
 use nalgebra::{Matrix4, SMatrix};
 
-use crate::params::BogieParams;
+use crate::dual::Real;
+use crate::params::{BogieParams, N_PARAMS};
 
 /// 4 x 4 matrix of the second-order equations.
 pub type Mat4 = Matrix4<f64>;
@@ -55,60 +56,90 @@ pub struct SystemMatrices {
     pub k: Mat4,
 }
 
+/// A 4 x 4 matrix as rows of a generic scalar (for [`system_entries`]).
+pub type Rows4<T> = [[T; 4]; 4];
+
+/// The matrices of eqs 7-10 over any [`Real`] scalar: `(M, C0, C1, K)`.
+pub type SystemEntries<T> = (Rows4<T>, Rows4<T>, Rows4<T>, Rows4<T>);
+
 /// M, C0, C1 and K of eqs 7-10 for the given creep coefficients.
 ///
 /// Rows are equations 7, 8, 9, 10 (lateral front, lateral rear, yaw front, yaw rear);
 /// columns are `y_f, y_r, psi_f, psi_r`.
 pub fn system_matrices(p: &BogieParams, creep: &Creep) -> SystemMatrices {
-    let (cs, ks, l, s) = (p.c_s, p.k_s, p.l, p.s);
-    let (f11, f22, f23) = (creep.f11, creep.f22, creep.f23);
-    let half_l = 0.5 * l;
-    let quarter_l2 = 0.25 * l * l;
-    let yaw_c = quarter_l2 * cs + 2.0 * p.c_x * p.s_a * p.s_a;
-    let yaw_k = quarter_l2 * ks + 2.0 * p.k_x * p.s_a * p.s_a + p.K_b;
+    let (m, c0, c1, k) = system_entries(&p.to_array(), [creep.f11, creep.f22, creep.f23]);
+    let mat = |r: Rows4<f64>| Mat4::from_fn(|i, j| r[i][j]);
+    SystemMatrices {
+        m: mat(m),
+        c0: mat(c0),
+        c1: mat(c1),
+        k: mat(k),
+    }
+}
+
+/// [`system_matrices`] over any [`Real`] scalar: the parameters in the order of
+/// [`crate::params::PARAMS`] and the creep coefficients `[f11, f22, f23]`. With dual
+/// numbers this gives the exact derivatives of the matrices (used by
+/// [`crate::sensitivity`]); with `f64` it is the model itself.
+#[allow(non_snake_case)]
+pub fn system_entries<T: Real>(v: &[T; N_PARAMS], creep: [T; 3]) -> SystemEntries<T> {
+    let [m_f, m_r, I_f, I_r, k_x, k_y, c_x, c_y, ks, cs, K_b, s, s_a, l, r0, delta0, _, _, _, _, _, _] =
+        *v;
+    let [f11, f22, f23] = creep;
+    let c = |x: f64| T::from(x);
+    let zero = c(0.0);
+    let half_l = c(0.5) * l;
+    let quarter_l2 = c(0.25) * l * l;
+    let yaw_c = quarter_l2 * cs + c(2.0) * c_x * s_a * s_a;
+    let yaw_k = quarter_l2 * ks + c(2.0) * k_x * s_a * s_a + K_b;
     // The creep stiffness of the yaw equations (eqs 9-10): -(s/2)(U1 - U4) with
     // U = f11 xi_x and the conicity terms of xi_x in eq 5.
-    let conicity_y = f11 * s * p.delta0 / p.r0;
-    let conicity_psi = f11 * s * l * p.delta0 / (2.0 * p.r0);
+    let conicity_y = f11 * s * delta0 / r0;
+    let conicity_psi = f11 * s * l * delta0 / (c(2.0) * r0);
 
-    let m = Mat4::from_diagonal(&nalgebra::Vector4::new(p.m_f, p.m_r, p.I_f, p.I_r));
+    let m = [
+        [m_f, zero, zero, zero],
+        [zero, m_r, zero, zero],
+        [zero, zero, I_f, zero],
+        [zero, zero, zero, I_r],
+    ];
 
     #[rustfmt::skip]
-    let c0 = Mat4::new(
+    let c0 = [
         // eq 7: (2c_y + c_s) y_f' - c_s y_r' - (c_s l/2) psi_f' - (c_s l/2) psi_r'
-        2.0 * p.c_y + cs, -cs,              -cs * half_l, -cs * half_l,
+        [c(2.0) * c_y + cs, -cs,               -cs * half_l, -cs * half_l],
         // eq 8: -c_s y_f' + (2c_y + c_s) y_r' + (c_s l/2) (psi_f' + psi_r')
-        -cs,              2.0 * p.c_y + cs,  cs * half_l,  cs * half_l,
+        [-cs,               c(2.0) * c_y + cs,  cs * half_l,  cs * half_l],
         // eq 9: -(c_s l/2)(y_f' - y_r') + (c_s l^2/4 + 2 c_x s_a^2) psi_f' + (c_s l^2/4) psi_r'
-        -cs * half_l,     cs * half_l,       yaw_c,        quarter_l2 * cs,
+        [-cs * half_l,      cs * half_l,        yaw_c,        quarter_l2 * cs],
         // eq 10: -(c_s l/2)(y_f' - y_r') + (c_s l^2/4) psi_f' + (c_s l^2/4 + 2 c_x s_a^2) psi_r'
-        -cs * half_l,     cs * half_l,       quarter_l2 * cs, yaw_c,
-    );
+        [-cs * half_l,      cs * half_l,        quarter_l2 * cs, yaw_c],
+    ];
 
     // The 1/V terms: lateral creep 2 f22 / V on y', f22 l / V on psi' (eqs 7-8), the spin
     // term of S_i = ... + f23 psi'/V (zero for the simplified contact), and the longitudinal
     // creep f11 s^2 / (2V) on psi' (eqs 9-10).
     #[rustfmt::skip]
-    let c1 = Mat4::new(
-        2.0 * f22, 0.0,       f22 * l + 2.0 * f23,  0.0,
-        0.0,       2.0 * f22, 0.0,                 -f22 * l + 2.0 * f23,
-        0.0,       0.0,       f11 * s * s / 2.0,    0.0,
-        0.0,       0.0,       0.0,                  f11 * s * s / 2.0,
-    );
+    let c1 = [
+        [c(2.0) * f22, zero,         f22 * l + c(2.0) * f23,  zero],
+        [zero,         c(2.0) * f22, zero,                   -f22 * l + c(2.0) * f23],
+        [zero,         zero,         f11 * s * s / c(2.0),    zero],
+        [zero,         zero,         zero,                    f11 * s * s / c(2.0)],
+    ];
 
     #[rustfmt::skip]
-    let k = Mat4::new(
+    let k = [
         // eq 7: (2k_y + k_s) y_f - k_s y_r - (k_s l/2 + 2 f22) psi_f - (k_s l/2) psi_r
-        2.0 * p.k_y + ks,        -ks,                     -(ks * half_l + 2.0 * f22), -ks * half_l,
+        [c(2.0) * k_y + ks,          -ks,                       -(ks * half_l + c(2.0) * f22), -ks * half_l],
         // eq 8: -k_s y_f + (2k_y + k_s) y_r + (k_s l/2) psi_f + (k_s l/2 - 2 f22) psi_r
-        -ks,                     2.0 * p.k_y + ks,        ks * half_l,                ks * half_l - 2.0 * f22,
+        [-ks,                        c(2.0) * k_y + ks,         ks * half_l,                   ks * half_l - c(2.0) * f22],
         // eq 9: -(k_s l/2 - f11 s delta0/r0) y_f + (k_s l/2) y_r + (... + f11 s l delta0/(2 r0)) psi_f + ...
-        -(ks * half_l - conicity_y), ks * half_l,          yaw_k + conicity_psi,       quarter_l2 * ks - p.K_b,
+        [-(ks * half_l - conicity_y), ks * half_l,              yaw_k + conicity_psi,          quarter_l2 * ks - K_b],
         // eq 10: -(k_s l/2) y_f + (k_s l/2 + f11 s delta0/r0) y_r + ... + (... - f11 s l delta0/(2 r0)) psi_r
-        -ks * half_l,            ks * half_l + conicity_y, quarter_l2 * ks - p.K_b,   yaw_k - conicity_psi,
-    );
+        [-ks * half_l,               ks * half_l + conicity_y,  quarter_l2 * ks - K_b,         yaw_k - conicity_psi],
+    ];
 
-    SystemMatrices { m, c0, c1, k }
+    (m, c0, c1, k)
 }
 
 /// The state matrix split by speed: `A(V) = A0 + A1 / V` (eq 15).

@@ -20,6 +20,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 use crate::contact::elliptic::{carlson_rd, complete_ke};
+use crate::dual::{Dual, Real};
 use crate::error::{BogieError, Result};
 use crate::roots::brent;
 
@@ -112,6 +113,49 @@ pub fn mn_exact(ratio: f64) -> Result<(f64, f64)> {
     let m = (2.0 * e / (PI * w)).cbrt();
     let n = (2.0 * e * w.sqrt() / PI).cbrt();
     Ok((m, n))
+}
+
+/// [`mn_exact`] over any [`Real`] scalar: `w` from the root search on the value, its
+/// derivative by the implicit function theorem on `g(w) = ln(R_D(0,1,w) / R_D(0,w,1)) =
+/// ln(B/A)`, `dw/d(B/A) = 1 / ((B/A) g'(w))`, with `g'` from dual numbers through
+/// Carlson's duplication; then `m`, `n` from `E(w)` as in [`mn_exact`].
+pub fn mn_exact_of<T: Real>(ratio: T) -> Result<(T, T)> {
+    let rv = ratio.value();
+    let w0 = solve_w(rv)?;
+    let w = ratio.lift(w0, || {
+        let wd = Dual::var(w0);
+        let one = Dual::constant(1.0);
+        let zero = Dual::constant(0.0);
+        match (carlson_rd(zero, one, wd), carlson_rd(zero, wd, one)) {
+            (Ok(p), Ok(q)) => 1.0 / (rv * (p / q).ln().du),
+            _ => f64::NAN,
+        }
+    });
+    let (_, e) = complete_ke(w)?;
+    let c = |v: f64| T::from(v);
+    let m = (c(2.0) * e / (c(PI) * w)).cbrt();
+    let n = (c(2.0) * e * w.sqrt() / c(PI)).cbrt();
+    Ok((m, n))
+}
+
+/// [`mn_shabana`] over any [`Real`] scalar, from the curvature ratio `B/A >= 1`.
+pub fn mn_shabana_of<T: Real>(ratio: T) -> (T, T) {
+    let [am, bm, cm, dm, an, bn, cn, dn] = *shabana_constants();
+    let c = |v: f64| T::from(v);
+    let theta = c(2.0) * (c(1.0) / ratio.sqrt()).atan(); // theta_from_ratio
+    let t = (theta - c(PI / 2.0)).tan();
+    let m = c(am) * t + c(bm) / theta.powf(cm) + c(dm); // eq 13a
+    let n = c(1.0) / (c(an) * t + c(1.0)) + c(bn) * theta.powf(cn) + c(dn) * theta.sin(); // eq 13b
+    (m, n)
+}
+
+/// [`mn`] over any [`Real`] scalar (see [`mn_exact_of`], [`mn_shabana_of`]).
+pub fn mn_of<T: Real>(method: HertzMethod, ratio: T) -> Result<(T, T)> {
+    check_ratio(ratio.value())?;
+    match method {
+        HertzMethod::Exact => mn_exact_of(ratio),
+        HertzMethod::Shabana => Ok(mn_shabana_of(ratio)),
+    }
 }
 
 /// Shabana's fit constants (`../shared/data/shabana_fit_constants.csv`, shipped with the

@@ -13,6 +13,7 @@
 
 use std::sync::OnceLock;
 
+use crate::dual::Real;
 use crate::error::{BogieError, Result};
 
 const KALKER_CSV: &str = include_str!("../../../python/bogie_rs/data/kalker_coefficients.csv");
@@ -146,6 +147,53 @@ impl KalkerTable {
             }
         }
         Ok(KalkerAtNu { x: self.x, y, m })
+    }
+}
+
+impl KalkerTable {
+    /// `(C11, C22, C23)` at `a/b` and `nu` over any [`Real`] scalar: the same quadratic
+    /// Lagrange weights in nu and natural spline in `ln(a/b)` as [`KalkerTable::at_nu`] and
+    /// [`KalkerAtNu::coefficients`] (so dual numbers give their exact derivatives; zero in
+    /// `a/b` where the table is clamped). `nu` is not checked here.
+    pub fn coefficients_of<T: Real>(&self, a_over_b: T, nu: T) -> [T; 3] {
+        let c = |v: f64| T::from(v);
+        let [n0, n1, n2] = NU_NODES;
+        let w = [
+            (nu - c(n1)) * (nu - c(n2)) / c((n0 - n1) * (n0 - n2)),
+            (nu - c(n0)) * (nu - c(n2)) / c((n1 - n0) * (n1 - n2)),
+            (nu - c(n0)) * (nu - c(n1)) / c((n2 - n0) * (n2 - n1)),
+        ];
+        let lx = a_over_b.ln();
+        let x = if lx.value() < self.x[0] {
+            c(self.x[0])
+        } else if lx.value() > self.x[N_NODES - 1] {
+            c(self.x[N_NODES - 1])
+        } else {
+            lx
+        };
+        let xv = x.value();
+        let k = match self.x.binary_search_by(|v| v.total_cmp(&xv)) {
+            Ok(i) => i.min(N_NODES - 2),
+            Err(i) => i.saturating_sub(1).min(N_NODES - 2),
+        };
+        let h = self.x[k + 1] - self.x[k];
+        let a = (c(self.x[k + 1]) - x) / c(h);
+        let b = c(1.0) - a;
+        let mut out = [c(0.0); 3];
+        for ci in 0..3 {
+            let blend = |tab: &[[[f64; N_NODES]; 3]; 3], node: usize| {
+                w[0] * c(tab[ci][0][node]) + w[1] * c(tab[ci][1][node]) + w[2] * c(tab[ci][2][node])
+            };
+            let (y0, y1, m0, m1) = (
+                blend(&self.values, k),
+                blend(&self.values, k + 1),
+                blend(&self.second, k),
+                blend(&self.second, k + 1),
+            );
+            out[ci] =
+                a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * c(h * h) / c(6.0);
+        }
+        out
     }
 }
 

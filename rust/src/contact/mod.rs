@@ -20,6 +20,7 @@ pub mod kalker;
 
 use std::f64::consts::PI;
 
+use crate::dual::Real;
 use crate::error::{BogieError, Result};
 pub use hertz::HertzMethod;
 use hertz::HertzTable;
@@ -163,6 +164,67 @@ impl ContactModel {
     pub fn patch_fast(&self, wheel_radius: f64, yaw: f64) -> Result<ContactPatch> {
         self.patch_with(wheel_radius, yaw, true)
     }
+}
+
+/// The creep coefficients `[f11, f22, f23]` (N, N, N m) of a wheel at the centred
+/// position (rolling radius `r0`, no yaw) over any [`Real`] scalar: the same steps as
+/// [`ContactModel::patch`] (eqs 11, 12, corrected 14, Hertz's m and n by `hertz`, Kalker's
+/// table), written once for `f64` and dual numbers so that the derivatives with respect to
+/// the load `q`, `r0`, the rail head radius, `e` and `nu` are exact.
+///
+/// Refused where the derivative does not exist: `r0` equal to the rail head radius (a
+/// circular contact, where the ellipse's axes swap and `K4 = |1/r0 - 1/r'_r| / 2` has a
+/// kink).
+pub fn centred_creep_of<T: Real>(
+    q: T,
+    r0: T,
+    rail_head_radius: T,
+    e: T,
+    nu: T,
+    hertz: HertzMethod,
+) -> Result<[T; 3]> {
+    // Validation on the values, as ContactModel::new and patch do.
+    let model = ContactModel::new(
+        q.value(),
+        rail_head_radius.value(),
+        e.value(),
+        nu.value(),
+        hertz,
+    )?;
+    check(
+        "wheel_radius",
+        r0.value(),
+        r0.value() > 0.0,
+        "finite and > 0 (m)",
+    )?;
+    let c = |v: f64| T::from(v);
+    let rail_curvature = c(1.0) / rail_head_radius;
+    let k12 = c(2.0) * (c(1.0) - nu * nu) / (c(PI) * e);
+    let g = e / (c(2.0) * (c(1.0) + nu));
+    let aw = c(1.0) / r0;
+    let ar = rail_curvature;
+    let k3 = c(0.5) * (aw + ar); // eq 12
+    let k4_sq = aw * aw + ar * ar - c(2.0) * aw * ar; // eq 14 at zero yaw (cos 0 = 1)
+    if k4_sq.value() <= 0.0 {
+        return Err(BogieError::argument(
+            "r0",
+            format!("{} = rail_head_radius", r0.value()),
+            "different from rail_head_radius for a derivative of the contact (a circular contact is a kink of the Hertz solution)",
+        ));
+    }
+    let k4 = c(0.5) * k4_sq.sqrt();
+    let ratio = (k3 + k4) / (k3 - k4);
+    let ratio = if ratio.value() < 1.0 { c(1.0) } else { ratio };
+    let (m, n) = hertz::mn_of(hertz, ratio)?;
+    let cc = (c(3.0 * PI) * q * k12 / (c(4.0) * k3)).cbrt(); // eq 11
+    let (a, b) = if 1.0 / r0.value() <= model.rail_curvature {
+        (m * cc, n * cc)
+    } else {
+        (n * cc, m * cc)
+    };
+    let [c11, c22, c23] = KalkerTable::get().coefficients_of(a / b, nu);
+    let ab = a * b;
+    Ok([g * ab * c11, g * ab * c22, g * ab * ab.sqrt() * c23])
 }
 
 /// The contact patch for one wheel: load `q` (N), wheel rolling radius and rail head

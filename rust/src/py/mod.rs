@@ -235,6 +235,58 @@ fn mode_shape<'py>(
     Ok(Array1::from_iter(x.iter().copied()).into_pyarray(py))
 }
 
+/// The sensitivities of the critical Hopf point as returned to Python: (status code,
+/// message, V_cr, Re lambda, Im lambda, dV_cr/dp (22), df/dp (22)). The code is "" when
+/// the derivatives are defined, else the [`crate::sensitivity::Undefined`] variant in
+/// snake case (the numbers are then NaN, V_cr as known).
+type SensitivityTuple = (&'static str, String, f64, f64, f64, Vec<f64>, Vec<f64>);
+
+/// dV_cr/dp and df/dp for every parameter at the critical Hopf point, exactly.
+#[pyfunction]
+fn sensitivities(
+    py: Python<'_>,
+    params: PyReadonlyArray1<'_, f64>,
+    v_max: f64,
+    contact: &str,
+    hertz: &str,
+) -> PyResult<SensitivityTuple> {
+    use crate::sensitivity::{self, Undefined};
+    let p = params_from(&params);
+    let law = ContactLaw::parse(contact, hertz);
+    let outcome = errors::run(py, move || sensitivity::sensitivities(&p?, v_max, law?))?;
+    let nan = vec![f64::NAN; PARAMS.len()];
+    Ok(match outcome {
+        Ok(s) => (
+            "",
+            String::new(),
+            s.critical_speed,
+            s.eigenvalue.re,
+            s.eigenvalue.im,
+            s.d_speed.to_vec(),
+            s.d_frequency.to_vec(),
+        ),
+        Err(reason) => {
+            let (code, speed) = match reason {
+                Undefined::StableUpTo { .. } => ("stable", f64::INFINITY),
+                Undefined::UnstableAtLowSpeed => ("unstable_at_low_speed", 0.0),
+                Undefined::NotHopf { speed } => ("not_hopf", speed),
+                Undefined::SimultaneousCrossing { speed, .. } => ("simultaneous_crossing", speed),
+                Undefined::Tangential { speed, .. } => ("tangential", speed),
+                Undefined::Defective { speed } => ("defective", speed),
+            };
+            (
+                code,
+                reason.to_string(),
+                speed,
+                f64::NAN,
+                f64::NAN,
+                nan.clone(),
+                nan,
+            )
+        }
+    })
+}
+
 /// Counters of an adaptive run: (accepted steps, rejected steps, right-hand sides).
 type StatsTuple = (usize, usize, usize);
 
@@ -453,6 +505,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(critical_speeds, m)?)?;
     m.add_function(wrap_pyfunction!(grid_critical_speeds, m)?)?;
     m.add_function(wrap_pyfunction!(mode_shape, m)?)?;
+    m.add_function(wrap_pyfunction!(sensitivities, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(contact_history, m)?)?;
     m.add_function(wrap_pyfunction!(contact_patch, m)?)?;

@@ -1,0 +1,277 @@
+//! Forward-mode dual numbers `a + b eps` (`eps^2 = 0`) for exact first derivatives.
+//!
+//! Code written once over [`Real`] runs on `f64` (values) and on [`Dual`] (value and the
+//! derivative along one direction): the model matrices of eqs 7-10, Carlson's elliptic
+//! integrals and Kalker's spline are differentiated this way, so the sensitivities of
+//! [`crate::sensitivity`] carry no finite-difference error.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// The arithmetic that the differentiated code uses; implemented for `f64` and [`Dual`].
+pub trait Real:
+    Copy
+    + std::fmt::Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + From<f64>
+{
+    /// The value (the real part of a dual number).
+    fn value(self) -> f64;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// Cube root.
+    fn cbrt(self) -> Self;
+    /// Natural logarithm.
+    fn ln(self) -> Self;
+    /// Exponential.
+    fn exp(self) -> Self;
+    /// Sine.
+    fn sin(self) -> Self;
+    /// Tangent.
+    fn tan(self) -> Self;
+    /// Arc tangent.
+    fn atan(self) -> Self;
+    /// `self^k` for a constant exponent `k`.
+    fn powf(self, k: f64) -> Self;
+    /// A function value `f(self)` given `f(self.value())` and `f'(self.value())` (the
+    /// chain rule for functions computed outside this trait, e.g. by a root search);
+    /// `slope` is evaluated only when a derivative is carried.
+    fn lift(self, value: f64, slope: impl FnOnce() -> f64) -> Self;
+}
+
+impl Real for f64 {
+    fn value(self) -> f64 {
+        self
+    }
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    fn cbrt(self) -> Self {
+        f64::cbrt(self)
+    }
+    fn ln(self) -> Self {
+        f64::ln(self)
+    }
+    fn exp(self) -> Self {
+        f64::exp(self)
+    }
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    fn tan(self) -> Self {
+        f64::tan(self)
+    }
+    fn atan(self) -> Self {
+        f64::atan(self)
+    }
+    fn powf(self, k: f64) -> Self {
+        f64::powf(self, k)
+    }
+    fn lift(self, value: f64, _slope: impl FnOnce() -> f64) -> Self {
+        value
+    }
+}
+
+/// A dual number: value `re` and derivative `du` along one direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dual {
+    /// Value.
+    pub re: f64,
+    /// Derivative.
+    pub du: f64,
+}
+
+impl Dual {
+    /// The independent variable `x` (derivative 1).
+    pub fn var(x: f64) -> Self {
+        Dual { re: x, du: 1.0 }
+    }
+    /// A constant (derivative 0).
+    pub fn constant(x: f64) -> Self {
+        Dual { re: x, du: 0.0 }
+    }
+}
+
+impl From<f64> for Dual {
+    fn from(x: f64) -> Self {
+        Dual::constant(x)
+    }
+}
+
+impl Add for Dual {
+    type Output = Dual;
+    fn add(self, o: Dual) -> Dual {
+        Dual {
+            re: self.re + o.re,
+            du: self.du + o.du,
+        }
+    }
+}
+
+impl Sub for Dual {
+    type Output = Dual;
+    fn sub(self, o: Dual) -> Dual {
+        Dual {
+            re: self.re - o.re,
+            du: self.du - o.du,
+        }
+    }
+}
+
+impl Mul for Dual {
+    type Output = Dual;
+    fn mul(self, o: Dual) -> Dual {
+        Dual {
+            re: self.re * o.re,
+            du: self.du * o.re + self.re * o.du,
+        }
+    }
+}
+
+impl Div for Dual {
+    type Output = Dual;
+    fn div(self, o: Dual) -> Dual {
+        let q = self.re / o.re;
+        Dual {
+            re: q,
+            du: (self.du - q * o.du) / o.re,
+        }
+    }
+}
+
+impl Neg for Dual {
+    type Output = Dual;
+    fn neg(self) -> Dual {
+        Dual {
+            re: -self.re,
+            du: -self.du,
+        }
+    }
+}
+
+impl Real for Dual {
+    fn value(self) -> f64 {
+        self.re
+    }
+    fn sqrt(self) -> Self {
+        // A constant stays a constant, also at 0 where the slope is infinite (Carlson's
+        // integrals take square roots of a constant 0 argument).
+        let r = self.re.sqrt();
+        Dual {
+            re: r,
+            du: if self.du == 0.0 {
+                0.0
+            } else {
+                self.du / (2.0 * r)
+            },
+        }
+    }
+    fn cbrt(self) -> Self {
+        let r = self.re.cbrt();
+        Dual {
+            re: r,
+            du: if self.du == 0.0 {
+                0.0
+            } else {
+                self.du / (3.0 * r * r)
+            },
+        }
+    }
+    fn ln(self) -> Self {
+        Dual {
+            re: self.re.ln(),
+            du: self.du / self.re,
+        }
+    }
+    fn exp(self) -> Self {
+        let e = self.re.exp();
+        Dual {
+            re: e,
+            du: self.du * e,
+        }
+    }
+    fn sin(self) -> Self {
+        Dual {
+            re: self.re.sin(),
+            du: self.du * self.re.cos(),
+        }
+    }
+    fn tan(self) -> Self {
+        let t = self.re.tan();
+        Dual {
+            re: t,
+            du: self.du * (1.0 + t * t),
+        }
+    }
+    fn atan(self) -> Self {
+        Dual {
+            re: self.re.atan(),
+            du: self.du / (1.0 + self.re * self.re),
+        }
+    }
+    fn powf(self, k: f64) -> Self {
+        Dual {
+            re: self.re.powf(k),
+            du: if self.du == 0.0 {
+                0.0
+            } else {
+                self.du * k * self.re.powf(k - 1.0)
+            },
+        }
+    }
+    fn lift(self, value: f64, slope: impl FnOnce() -> f64) -> Self {
+        let du = if self.du == 0.0 {
+            0.0
+        } else {
+            slope() * self.du
+        };
+        Dual { re: value, du }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Central difference of a scalar function, step h.
+    fn diff(f: impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
+        (f(x + h) - f(x - h)) / (2.0 * h)
+    }
+
+    #[test]
+    fn elementary_derivatives_match_central_differences() {
+        fn g<T: Real>(x: T) -> T {
+            let two = T::from(2.0);
+            (x * x + two).sqrt() / x.cbrt() + x.ln() * x.exp().sin() - x.tan().atan() + x.powf(1.7)
+        }
+        for x in [0.3, 0.9, 1.4] {
+            let d = g(Dual::var(x));
+            assert_eq!(d.re, g(x));
+            let fd = diff(g::<f64>, x, 1e-5);
+            assert!(
+                (d.du - fd).abs() < 1e-8 * (1.0 + fd.abs()),
+                "{x}: {} vs {fd}",
+                d.du
+            );
+        }
+    }
+
+    #[test]
+    fn lift_applies_the_chain_rule() {
+        let x = Dual { re: 2.0, du: 3.0 };
+        let y = x.lift(4.0, || 4.0); // f = x^2 at 2: f' = 4
+        assert_eq!(y, Dual { re: 4.0, du: 12.0 });
+        assert_eq!(2.0_f64.lift(4.0, || unreachable!()), 4.0);
+    }
+
+    #[test]
+    fn constants_stay_constant_at_singular_points() {
+        let zero = Dual::constant(0.0);
+        assert_eq!(zero.sqrt(), zero);
+        assert_eq!(zero.cbrt(), zero);
+        assert_eq!(zero.powf(0.5), zero);
+    }
+}
