@@ -163,6 +163,8 @@ class Sensitivities(Mapping[str, float]):
 
     def table(self, n: int | None = None) -> str:
         """The ranked table as fixed-width text (the first ``n`` rows, default all)."""
+        if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
+            raise ValueError(f"n = {n!r} is invalid: it must be an integer >= 1 (rows)")
         rows = self.ranked()[:n] if n is not None else self.ranked()
         head = (
             f"{'parameter':<17} {'value':>12} {'unit':<8} {'dV_cr/dp':>13} "
