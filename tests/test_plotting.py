@@ -418,6 +418,38 @@ def test_mode_shape_plot(tmp_path):
     save_png(ax.figure, tmp_path / "mode.png")
 
 
+# ------------------------------------------------------------------ sensitivities
+
+
+def test_sensitivity_tornado_plot(tmp_path):
+    sens = br.sensitivities(BogieParams())
+    ax = br.plot_sensitivities(sens)
+    widths = [b.get_width() for b in ax.patches]
+    ranked = [r for r in sens.ranked() if r.elasticity != 0.0]
+    assert len(widths) == 19  # E, nu, rail_head_radius do not enter the simplified law
+    np.testing.assert_allclose(widths, [r.elasticity for r in ranked])
+    # the largest |elasticity| at the top, sign by colour
+    ys = [b.get_y() for b in ax.patches]
+    assert ys == sorted(ys, reverse=True)
+    colours = [matplotlib.colors.to_hex(b.get_facecolor()) for b in ax.patches]
+    assert colours == [
+        plotting.RAISES_COLOUR if r.elasticity > 0 else plotting.LOWERS_COLOUR for r in ranked
+    ]
+    assert [t.get_text() for t in ax.texts] == [f"{r.elasticity:+.3f}" for r in ranked]
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    assert labels == [plotting._symbol(r.name) for r in ranked]
+    assert labels[0] == r"$\delta_{0}$"  # the top bar
+    assert "59.22 m/s" in ax.get_title()
+    save_png(ax.figure, tmp_path / "tornado.png")
+    _, given = plt.subplots()
+    assert br.plot_sensitivities(sens, given, n=5) is given
+    assert len(given.patches) == 5
+    with pytest.raises(ValueError, match="n = 0"):
+        br.plot_sensitivities(sens, n=0)
+    with pytest.raises(TypeError, match="Sensitivities"):
+        br.plot_sensitivities({"k_x": 1.0})  # type: ignore[arg-type]
+
+
 # ------------------------------------------------------------- without matplotlib
 
 
@@ -432,6 +464,7 @@ def test_plot_functions_name_the_extra_when_matplotlib_is_missing(monkeypatch, c
             br.StabilityMap("k_x", np.ones(2), "k_y", np.ones(2), np.ones((2, 2)))
         ),
         lambda: br.plot_mode_shape(br.critical_mode(p)),  # type: ignore[arg-type]
+        lambda: br.plot_sensitivities(br.sensitivities(p)),
     ]
     for call in calls:
         with pytest.raises(ImportError, match=r"bogie_rs\[plot\]"):

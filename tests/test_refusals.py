@@ -92,6 +92,8 @@ EI = "bogie-rs eigen"
 MP = "bogie-rs map"
 PA = "bogie-rs params"
 PP = "bogie-rs paper"
+SE = "bogie-rs sensitivities"
+SENS = "bogie_rs.sensitivities"
 VMAX = r"v_max = {} is invalid: it must be finite(?: and > 0)? \(m/s\)"
 CONTACT = r"contact = 'x' is invalid: it must be one of 'simplified', 'kalker'"
 HERTZ = r"hertz = 'x' is invalid: it must be one of 'exact', 'shabana'"
@@ -117,6 +119,11 @@ def _stability_rows(name: str, func: Callable[..., object]) -> list[Any]:
 
 
 BP = "bogie_rs.BogieParams"
+SENS_DEFAULT = br.sensitivities(P)
+DOUBLE_CROSSING_M_F = 5840.377980156575
+"""Front mass at which the 4.89 Hz and the 6.63 Hz modes cross together (70.968 m/s): found
+by bisection in tests/test_sensitivity.py (_double_crossing_mass)."""
+BIG_K_SET = P.replace(k_y=100 * P.k_y)  # det K < 0: divergent at every speed
 LOAD = "bogie_rs.BogieParams.load"
 SIMN = "bogie_rs.simulate"
 KC = "bogie_rs.kalker_coefficients"
@@ -213,6 +220,35 @@ REFUSED: list[Any] = [
     *_stability_rows("hopf_points", br.hopf_points),
     *_stability_rows("stability_intervals", br.stability_intervals),
     *_stability_rows("critical_mode", br.critical_mode),
+    # -- sensitivities ------------------------------------------------------------------
+    row(SENS, "params not a BogieParams", br.sensitivities, (1,), None, TypeError,
+        PARAMS_TYPE.format("int")),
+    row(SENS, "params dict out of range", br.sensitivities, ({"k_x": -1.0},), None, ValueError,
+        KX_RANGE),
+    row(SENS, "v_max = 0", br.sensitivities, (P,), {"v_max": 0.0}, ValueError,
+        VMAX.format(r"0\.0")),
+    row(SENS, "v_max = nan", br.sensitivities, (P,), {"v_max": math.nan}, ValueError,
+        VMAX.format("nan")),
+    row(SENS, "v_max positional", br.sensitivities, (P, 300.0), None, TypeError,
+        r"takes 1 positional argument but 2 were given"),
+    row(SENS, "unknown contact", br.sensitivities, (P,), {"contact": "x"}, ValueError, CONTACT),
+    row(SENS, "unknown hertz", br.sensitivities, (P,), {"hertz": "x"}, ValueError, HERTZ),
+    row(SENS, "stable up to v_max: V_cr = inf", br.sensitivities, (P,), {"v_max": 40.0},
+        br.SensitivityError, r"stable on all of \(0, 40\] m/s \(V_cr = inf\)"),
+    row(SENS, "delta0 = 0: V_cr = inf", br.sensitivities, (br.BogieParams(delta0=0.0),), None,
+        br.SensitivityError, r"V_cr = inf"),
+    row(SENS, "det K < 0: V_cr = 0", br.sensitivities, (BIG_K_SET,), None,
+        br.SensitivityError, r"unstable at arbitrarily low speed \(V_cr = 0\)"),
+    row(SENS, "two modes cross together at V_cr", br.sensitivities,
+        (br.BogieParams(m_f=DOUBLE_CROSSING_M_F),), None, br.SensitivityError,
+        r"two modes cross together at V_cr = 70\.9677\d* m/s \(4\.89\d* Hz and 6\.62\d* Hz\)"),
+    row(SENS, "tiny mass (Hopf pencil ill-conditioned)", br.sensitivities,
+        (br.BogieParams(m_f=1e-9),), None, br.ConvergenceError,
+        r"regular shift of the Hopf pencil on \(0, 300\] m/s did not converge"),
+    row("bogie_rs.Sensitivities.__getitem__", "unknown name", SENS_DEFAULT.__getitem__,
+        ("kx",), None, KeyError, r"'kx' is not a parameter name; the names are m_f, m_r"),
+    row("bogie_rs.Sensitivities.table", "n = 0", SENS_DEFAULT.table, (0,), None, ValueError,
+        r"n = 0 is invalid: it must be an integer >= 1 \(rows\)"),
     # -- time response ------------------------------------------------------------------
     row(SIMN, "V = 0", br.simulate, (P, 0.0, 1.0, 0.01), None, ValueError,
         r"V = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
@@ -396,6 +432,10 @@ REFUSED: list[Any] = [
         PARAMS_TYPE.format("str")),
     row("bogie_rs.plot_mode_shape", "mode not a CriticalMode", br.plot_mode_shape, (1,), None,
         TypeError, r"mode must be a CriticalMode, got int"),
+    row("bogie_rs.plot_sensitivities", "sens not a Sensitivities", br.plot_sensitivities,
+        ({"k_x": 1.0},), None, TypeError, r"sens must be a Sensitivities, got dict"),
+    row("bogie_rs.plot_sensitivities", "n = 0", br.plot_sensitivities, (SENS_DEFAULT,),
+        {"n": 0}, ValueError, r"n = 0 is invalid: it must be an integer >= 1"),
     row(PSM, "m not a StabilityMap", br.plot_stability_map, (1,), None, TypeError,
         r"m must be a StabilityMap, got int"),
     row(PSM, "unknown cmap", br.plot_stability_map, (MAP,), {"cmap": "nope"}, ValueError,
@@ -476,6 +516,16 @@ REFUSED: list[Any] = [
     row(PP, "--format unknown", bogie_rs_cli,
         ("paper", "--out", TMP, "--quick", "--format", "foo"), None, CliExit,
         r"exit 2: .*--format.*'foo'"),
+    row(SE, "stable: V_cr = inf", bogie_rs_cli, ("sensitivities", "--set", "delta0=0"), None,
+        CliExit, r"exit 2: bogie-rs: error: no critical speed: stable on all of \(0, 300\] m/s"),
+    row(SE, "--v-max 0", bogie_rs_cli, ("sensitivities", "--v-max", "0"), None, CliExit,
+        r"exit 2: bogie-rs: error: " + VMAX.format(r"0\.0")),
+    row(SE, "--top 0", bogie_rs_cli, ("sensitivities", "--top", "0"), None, CliExit,
+        r"exit 2: bogie-rs: error: --top 0: expected a number of rows >= 1"),
+    row(SE, "--set out of range", bogie_rs_cli, ("sensitivities", "--set", "k_x=-1"), None,
+        CliExit, r"exit 2: bogie-rs: error: " + KX_RANGE),
+    row(SE, "numerical failure", bogie_rs_cli, ("sensitivities", "--set", "m_f=1e-9"), None,
+        CliExit, r"exit 3: bogie-rs: numerical failure: finding a regular shift"),
     row("bogie-rs", "unknown command", bogie_rs_cli, ("nonsense",), None, CliExit,
         r"exit 2: .*argument COMMAND: invalid choice: 'nonsense'"),
 ]  # fmt: skip

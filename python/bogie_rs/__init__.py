@@ -42,6 +42,7 @@ from .params import PARAMETERS, BogieParams, ParameterInfo
 from .plotting import (  # matplotlib is imported only when a plot function is called
     plot_eigenvalues,
     plot_mode_shape,
+    plot_sensitivities,
     plot_stability_map,
     plot_time_history,
     track_modes,
@@ -95,6 +96,7 @@ __all__ = [
     "mu_from_contact",
     "plot_eigenvalues",
     "plot_mode_shape",
+    "plot_sensitivities",
     "plot_stability_map",
     "plot_time_history",
     "sensitivities",

@@ -3,6 +3,7 @@
     bogie-rs critical-speed [--params FILE] [--set NAME=VALUE ...] [--v-max V] [--json]
     bogie-rs eigen --speeds 55:65:11 [--params FILE] [--set NAME=VALUE ...] [--json]
     bogie-rs params [--params FILE] [--set NAME=VALUE ...]
+    bogie-rs sensitivities [--params FILE] [--set NAME=VALUE ...] [--top N] [--json]
     bogie-rs paper --out DIR [--params FILE] [--set NAME=VALUE ...] [--quick] [--format png,svg]
 
 Speeds are in m/s; every parameter is in SI units (``bogie-rs params --help`` lists them).
@@ -23,8 +24,9 @@ import numpy as np
 from . import __version__, _checks
 from .errors import NumericalError
 from .maps import stability_map
-from .model import eigenvalues, modal_properties
+from .model import STATE_NAMES, eigenvalues, modal_properties
 from .params import PARAMETERS, BogieParams
+from .sensitivity import sensitivities
 from .stability import DEFAULT_V_MAX, critical_mode, hopf_points, stability_intervals
 
 KMH_PER_MS = 3.6
@@ -95,6 +97,13 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
             "leading_wheelset": mode.lead if mode else None,
             "mode_amplitude_front": mode.amplitude_front if mode else None,
             "mode_amplitude_rear": mode.amplitude_rear if mode else None,
+            "mode_shape": {
+                name: {"amplitude": float(a), "phase_deg": float(ph)}
+                for name, a, ph in zip(STATE_NAMES[:4], mode.amplitude, mode.phase_deg, strict=True)
+            }
+            if mode
+            else None,
+            "rear_lag_deg": _json_float(mode.rear_lag_deg) if mode else None,
             "unstable_intervals_m_s": [list(iv) for iv in intervals],
             "hopf_points": [
                 {
@@ -132,6 +141,7 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
             + ", ".join(f"{a:.3f}" for a in amp)
         )
         print("  phases (deg): " + ", ".join(f"{x + 0.0:.1f}" for x in ph))
+        print(f"  phase: {mode.describe_phase()}")
     if intervals:
         spans = ", ".join(f"{a:.4f} - {b:.4f}" for a, b in intervals)
         print(f"unstable speed ranges in (0, {v_max:g}] m/s: {spans}")
@@ -262,6 +272,72 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sensitivities(args: argparse.Namespace) -> int:
+    p = _params(args)
+    if args.top is not None and args.top < 1:
+        raise ValueError(f"--top {args.top}: expected a number of rows >= 1")
+    law = {"contact": args.contact, "hertz": args.hertz}
+    sens = sensitivities(p, v_max=args.v_max, **law)
+    rows = sens.ranked()[: args.top]
+    if args.json:
+        out: dict[str, Any] = {
+            "critical_speed_m_s": sens.critical_speed,
+            "hunting_frequency_hz": sens.hunting_frequency,
+            "v_max_m_s": args.v_max,
+            "contact": args.contact,
+            "hertz": args.hertz if args.contact == "kalker" else None,
+            "sensitivities": [
+                {
+                    "parameter": r.name,
+                    "value": r.value,
+                    "unit": r.unit,
+                    "dVcr_dp": r.d_speed,
+                    "elasticity": r.elasticity,
+                    "df_dp": r.d_frequency,
+                }
+                for r in rows
+            ],
+            "params": p.to_dict(),
+        }
+        print(json.dumps(out, indent=2))
+        return 0
+    law_text = "simplified contact (eq 6)"
+    if args.contact == "kalker":
+        law_text = f"Kalker contact linearised at the centred position ({args.hertz} Hertz)"
+    print(f"bogie_rs {__version__}: sensitivities of the critical speed, {law_text}")
+    print(
+        f"parameters: {args.params or 'built-in default set'}"
+        + (f", with {' '.join(args.set)}" if args.set else "")
+    )
+    vcr = sens.critical_speed
+    print(f"critical speed     V_cr = {vcr:.4f} m/s = {vcr * KMH_PER_MS:.2f} km/h")
+    print(f"hunting frequency  f    = {sens.hunting_frequency:.4f} Hz")
+    mode = critical_mode(p, args.v_max, **law)
+    if mode is not None:
+        print(f"critical mode: {mode.describe()}; {mode.describe_phase()}")
+    print(
+        "exact derivatives at the critical Hopf point (left/right eigenvectors), ranked by "
+        "|elasticity|;\nelasticity = (p / V_cr) dV_cr/dp: +0.5 means 1 % more p gives "
+        "0.5 % more V_cr (first order)"
+    )
+    unit_w = max(len(r.unit) for r in rows)
+    head = (
+        f"{'parameter':<16} {'value':>11} {'unit':<{unit_w}} {'dV_cr/dp':>12} "
+        f"{'elasticity':>10} {'df/dp':>12}"
+    )
+    print(head)
+    units = (
+        f"{'':<16} {'(SI)':>11} {'':<{unit_w}} {'(m/s /unit)':>12} {'(-)':>10} {'(Hz /unit)':>12}"
+    )
+    print(units)
+    for r in rows:
+        print(
+            f"{r.name:<16} {r.value:>11.5g} {r.unit:<{unit_w}} {r.d_speed:>12.4e} "
+            f"{r.elasticity:>+10.4f} {r.d_frequency:>12.4e}"
+        )
+    return 0
+
+
 def _parameter_help() -> str:
     width = max(len(i.name) for i in PARAMETERS)
     lines = ["parameters (SI units):"]
@@ -371,6 +447,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="print the built-in default set (bogie-rs params --default > bogie.toml)",
     )
     pa.set_defaults(func=_cmd_params)
+
+    se = sub.add_parser(
+        "sensitivities",
+        parents=[common],
+        help="which parameter moves the critical speed most: exact dV_cr/dp, ranked",
+        description="Exact derivatives of the critical speed and of the hunting frequency "
+        "with respect to every parameter (from the eigenvectors at the critical Hopf point, "
+        "no finite differences), ranked by |elasticity| = |(p / V_cr) dV_cr/dp|.",
+    )
+    _add_v_max(se)
+    se.add_argument("--top", type=int, metavar="N", help="print the N largest |elasticity| only")
+    se.add_argument("--json", action="store_true", help="print JSON instead of text")
+    se.set_defaults(func=_cmd_sensitivities)
 
     pp = sub.add_parser(
         "paper",

@@ -25,6 +25,7 @@ from . import _checks
 from .maps import StabilityMap
 from .model import STATE_NAMES, STATE_UNITS, eigenvalues, modal_properties
 from .params import BogieParams
+from .sensitivity import Sensitivities
 from .simulate import Simulation
 from .stability import CriticalMode, critical_speed, stability_intervals
 
@@ -34,6 +35,7 @@ if TYPE_CHECKING:
 __all__ = [
     "plot_eigenvalues",
     "plot_mode_shape",
+    "plot_sensitivities",
     "plot_stability_map",
     "plot_time_history",
     "track_modes",
@@ -630,6 +632,80 @@ def plot_mode_shape(mode: CriticalMode, ax: Axes | None = None) -> Axes:
         fontsize="medium",
     )
     ax.grid(True, axis="y", alpha=0.3)
+    return ax
+
+
+# -------------------------------------------------------------------- sensitivities
+
+RAISES_COLOUR = "#2ca02c"
+"""Bar colour of a parameter whose increase raises V_cr (:func:`plot_sensitivities`)."""
+LOWERS_COLOUR = "#d62728"
+"""Bar colour of a parameter whose increase lowers V_cr."""
+
+
+def plot_sensitivities(
+    sens: Sensitivities,
+    ax: Axes | None = None,
+    *,
+    n: int | None = None,
+) -> Axes:
+    """Tornado chart of the elasticities ``(p / V_cr) dV_cr/dp`` (from
+    :func:`bogie_rs.sensitivities`).
+
+    Parameters
+    ----------
+    sens : Sensitivities
+        The sensitivities of one parameter set.
+    ax : matplotlib Axes, optional
+        Where to draw. Default: a new figure.
+    n : int, optional
+        Show the ``n`` largest ``|elasticity|`` only (default: every parameter whose
+        elasticity is not exactly 0, i.e. every parameter that enters the contact law).
+
+    Returns
+    -------
+    matplotlib Axes
+        One horizontal bar per parameter, the largest ``|elasticity|`` at the top; green
+        where increasing the parameter raises V_cr, red where it lowers it; each bar
+        labelled with its value (``+0.5`` reads: 1 % more of the parameter, 0.5 % more
+        V_cr, to first order).
+    """
+    plt = _pyplot()
+    if not isinstance(sens, Sensitivities):
+        raise TypeError(f"sens must be a Sensitivities, got {type(sens).__name__}")
+    rows = [r for r in sens.ranked() if r.elasticity != 0.0]
+    if n is not None:
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"n = {n!r} is invalid: it must be an integer >= 1")
+        rows = rows[:n]
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 0.9 + 0.32 * max(len(rows), 1)), layout="constrained")
+    values = [r.elasticity for r in rows]
+    ypos = np.arange(len(rows))[::-1]  # largest at the top
+    colours = [RAISES_COLOUR if v > 0 else LOWERS_COLOUR for v in values]
+    bars = ax.barh(ypos, values, color=colours)
+    for bar, v in zip(bars, values, strict=True):
+        ax.annotate(
+            f"{v:+.3f}",
+            (bar.get_width(), bar.get_y() + bar.get_height() / 2),
+            xytext=(3 if v > 0 else -3, 0),
+            textcoords="offset points",
+            ha="left" if v > 0 else "right",
+            va="center",
+            fontsize="small",
+        )
+    ax.set_yticks(ypos, [_symbol(r.name) for r in rows])
+    ax.axvline(0.0, color="0.3", linewidth=0.8)
+    span = max((abs(v) for v in values), default=1.0)
+    ax.set_xlim(-1.3 * span, 1.3 * span)
+    ax.set_xlabel(r"elasticity $(p / V_{cr})\, \partial V_{cr} / \partial p$ (-)")
+    law = "simplified contact" if sens.contact == "simplified" else f"Kalker ({sens.hertz})"
+    ax.set_title(
+        f"Sensitivity of $V_{{cr}}$ = {sens.critical_speed:.2f} m/s "
+        f"(f = {sens.hunting_frequency:.2f} Hz), {law}",
+        fontsize="medium",
+    )
+    ax.grid(True, axis="x", alpha=0.3)
     return ax
 
 

@@ -198,6 +198,35 @@ class CriticalMode:
         """Phases of y_f, y_r, psi_f, psi_r relative to the reference entry, degrees."""
         return np.degrees(np.angle(self.shape))
 
+    @property
+    def rear_lag_deg(self) -> float:
+        """How far the rear wheelset's lateral motion ``y_r`` lags the front's ``y_f`` in
+        phase, degrees in (-180, 180] (negative: the rear leads); NaN if either lateral
+        amplitude is below 1e-9 of the largest entry (phase undefined)."""
+        yf, yr = complex(self.shape[0]), complex(self.shape[1])
+        big = float(np.max(np.abs(self.shape)))
+        if min(abs(yf), abs(yr)) <= 1e-9 * big:
+            return math.nan
+        lag = -math.degrees(math.atan2((yr / yf).imag, (yr / yf).real))
+        return 180.0 if lag == -180.0 else lag + 0.0
+
+    def describe_phase(self) -> str:
+        """One sentence saying which wheelset's lateral motion comes first in time (the
+        phase lag of :attr:`rear_lag_deg`, also in milliseconds at the hunting frequency)."""
+        lag = self.rear_lag_deg
+        if math.isnan(lag):
+            return "the phase between the wheelsets' lateral motions is undefined"
+        ms = abs(lag) / 360.0 / self.frequency * 1e3
+        if lag >= 0.0:
+            return (
+                f"the front wheelset moves first: the rear's lateral motion lags it by "
+                f"{lag:.1f} deg ({ms:.1f} ms)"
+            )
+        return (
+            f"the rear wheelset moves first: the front's lateral motion lags it by "
+            f"{-lag:.1f} deg ({ms:.1f} ms)"
+        )
+
     def describe(self) -> str:
         """One sentence saying which wheelset's motion dominates the hunting mode."""
         ratio = self.amplitude_front / self.amplitude_rear if self.amplitude_rear else math.inf
