@@ -7,11 +7,11 @@ the frequency of the eigenvalue of ``A(V_cr)`` nearest the imaginary axis.
 Step and tolerance. V_cr is polished to rounding, but its value carries a noise of about
 1e-11 relative (rounding of Re lambda divided by d Re lambda / dV). A plain central
 difference with relative step h has truncation error ~h^2 and noise ~1e-11 / h: measured
-worst disagreements on these sets are ~5e-6 relative at h = 1e-5, ~2e-6 at h = 1e-4 and
+worst disagreements on these sets are ~1e-5 relative at h = 1e-5, ~2e-6 at h = 1e-4 and
 ~2e-4 at h = 1e-3 (truncation). Richardson's extrapolation of the steps h and 2h,
 ``(4 D(h) - D(2h)) / 3``, removes the h^2 term: at h = 1e-3 the truncation is ~h^4 = 1e-12
-and the noise ~1e-8, and the measured worst disagreement is ~3e-8 relative. The test
-demands 1e-5 relative (the issue's bound) wherever the elasticity is not negligible
+and the noise ~1e-8, and the measured worst disagreements are 6e-8 (V_cr) and 4e-7 (f)
+relative (python docs/sensitivity_check.py). The test demands 1e-5 relative (the issue's bound) wherever the elasticity is not negligible
 (``|p / V_cr dV_cr/dp| >= 1e-3``) and 1e-7 in elasticity units elsewhere.
 """
 
@@ -131,6 +131,15 @@ def test_invariances_of_the_model() -> None:
     p = br.BogieParams()
     f_total = sum(getattr(p, n) * s.frequency[n] for n in scaled)
     assert abs(f_total) <= 1e-12 * s.hunting_frequency
+    # s_a enters only through 2 k_x s_a^2 and 2 c_x s_a^2 (eqs 9-10): e(s_a) = 2 (e(k_x) +
+    # e(c_x)), for either contact law and at any set.
+    for q in [p, *random_param_sets(5, 4)]:
+        for contact in ("simplified", "kalker"):
+            try:
+                e = br.sensitivities(q, contact=contact).elasticity
+            except br.SensitivityError:
+                continue
+            assert e["s_a"] == pytest.approx(2 * (e["k_x"] + e["c_x"]), rel=1e-10, abs=1e-14)
 
 
 def test_parameters_outside_the_contact_law_have_zero_derivatives() -> None:
