@@ -426,25 +426,26 @@ mod tests {
 
     #[test]
     fn critical_speed_derivative_matches_central_differences() {
-        // V_cr is polished to rounding, so a relative step of 1e-5 gives a difference
-        // quotient accurate to ~1e-9 relative; agreement within 1e-6 relative of the
-        // largest |p dV_cr/dp| is demanded.
-        let (mut checked, mut worst) = (0, 0.0_f64);
+        // V_cr is polished to rounding (noise ~1e-11 relative), so a relative step of 1e-5
+        // gives a difference quotient accurate to ~1e-6 relative of the largest
+        // |p dV_cr/dp|, the bound demanded (1e-5 for the frequency, whose reference also
+        // carries the eigenvalue's rounding). The Python tests check each derivative on its
+        // own, with Richardson's extrapolation.
+        let (mut checked, mut worst, mut worst_f) = (0, 0.0_f64, 0.0_f64);
         for p in random_sets(3, 16)
             .iter()
             .chain([BogieParams::default()].iter())
         {
             for law in LAWS {
-                let s = match sensitivities(p, 300.0, law).unwrap() {
-                    Ok(s) => s,
-                    Err(reason) => {
-                        eprintln!("skipped: {reason}");
-                        continue;
-                    }
+                let Ok(s) = sensitivities(p, 300.0, law).unwrap() else {
+                    continue; // V_cr = inf on (0, 300] for some random sets
                 };
                 let values = p.to_array();
                 let scale = (0..N_PARAMS)
                     .map(|k| (values[k] * s.d_speed[k]).abs())
+                    .fold(0.0, f64::max);
+                let scale_f = (0..N_PARAMS)
+                    .map(|k| (values[k] * s.d_frequency[k]).abs())
                     .fold(0.0, f64::max);
                 for k in 0..N_PARAMS {
                     let step = 1e-5 * values[k].abs().max(1e-3);
@@ -454,6 +455,28 @@ mod tests {
                     };
                     let fd = (vc(values[k] + step) - vc(values[k] - step)) / (2.0 * step);
                     let err = ((fd - s.d_speed[k]) * values[k]).abs();
+                    // The frequency of the eigenvalue nearest the axis at V_cr(p +- step).
+                    let fc = |x: f64| {
+                        let q = with(p, k, x);
+                        let sm = state_matrices_for(&q, law).unwrap();
+                        let ev = eigenvalues8(&sm.at(critical_speed(&sm, 300.0).unwrap())).unwrap();
+                        let z = ev
+                            .iter()
+                            .filter(|z| z.im > 0.0)
+                            .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+                            .copied()
+                            .unwrap();
+                        z.im / (2.0 * PI)
+                    };
+                    let fd_f = (fc(values[k] + step) - fc(values[k] - step)) / (2.0 * step);
+                    let err_f = ((fd_f - s.d_frequency[k]) * values[k]).abs();
+                    worst_f = worst_f.max(err_f / scale_f);
+                    assert!(
+                        err_f <= 1e-5 * scale_f,
+                        "df/d{} ({law:?}): {} vs FD {fd_f}",
+                        PARAMS[k].name,
+                        s.d_frequency[k]
+                    );
                     worst = worst.max(err / scale);
                     assert!(
                         err <= 1e-6 * scale,
@@ -465,7 +488,9 @@ mod tests {
                 checked += 1;
             }
         }
-        eprintln!("{checked} (set, law) pairs checked; worst |FD - exact| / scale = {worst:e}");
+        eprintln!(
+            "{checked} (set, law) pairs checked; worst |FD - exact| / scale: V_cr {worst:e}, f {worst_f:e}"
+        );
         assert!(
             checked >= 20,
             "only {checked} sets with a defined sensitivity"
@@ -478,17 +503,40 @@ mod tests {
         let low = sensitivities(&p, 30.0, ContactLaw::Simplified).unwrap();
         assert_eq!(low, Err(Undefined::StableUpTo { v_max: 30.0 }));
         assert!(low.unwrap_err().to_string().contains("V_cr = inf"));
-        let q = BogieParams {
-            c_y: 0.0,
-            c_s: 0.0,
-            c_x: 0.0,
-            K_b: 0.0,
-            k_x: 0.0,
+        // det K < 0 (k_y 100 times the default): divergent at every speed.
+        let divergent = BogieParams { k_y: 5e7, ..p };
+        let zero = sensitivities(&divergent, 300.0, ContactLaw::Simplified).unwrap();
+        assert_eq!(zero, Err(Undefined::UnstableAtLowSpeed));
+        // The front mass at which the 4.89 Hz and 6.63 Hz modes cross together (found by
+        // bisection of their independently tracked speeds in tests/test_sensitivity.py).
+        let double = BogieParams {
+            m_f: 5840.377980156575,
             ..p
         };
-        if let Err(reason) = sensitivities(&q, 300.0, ContactLaw::Simplified).unwrap() {
-            assert!(!reason.to_string().is_empty());
+        match sensitivities(&double, 300.0, ContactLaw::Simplified).unwrap() {
+            Err(Undefined::SimultaneousCrossing {
+                speed,
+                frequency,
+                other_frequency,
+            }) => {
+                assert!((speed - 70.9677).abs() < 1e-3, "{speed}");
+                let mut f = [frequency, other_frequency];
+                f.sort_by(f64::total_cmp);
+                assert!(
+                    (f[0] - 4.89).abs() < 0.01 && (f[1] - 6.63).abs() < 0.01,
+                    "{f:?}"
+                );
+            }
+            other => panic!("expected a simultaneous crossing, got {other:?}"),
         }
+        // 1 % away from it the derivatives exist again.
+        let near = BogieParams {
+            m_f: 0.99 * double.m_f,
+            ..p
+        };
+        assert!(sensitivities(&near, 300.0, ContactLaw::Simplified)
+            .unwrap()
+            .is_ok());
         assert!(sensitivities(&p, -1.0, ContactLaw::Simplified).is_err());
     }
 }
