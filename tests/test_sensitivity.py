@@ -11,13 +11,15 @@ worst disagreements on these sets are ~1e-5 relative at h = 1e-5, ~2e-6 at h = 1
 ~2e-4 at h = 1e-3 (truncation). Richardson's extrapolation of the steps h and 2h,
 ``(4 D(h) - D(2h)) / 3``, removes the h^2 term: at h = 1e-3 the truncation is ~h^4 = 1e-12
 and the noise ~1e-8, and the measured worst disagreements are 6e-8 (V_cr) and 4e-7 (f)
-relative (python docs/sensitivity_check.py). The test demands 1e-5 relative (the issue's bound) wherever the elasticity is not negligible
-(``|p / V_cr dV_cr/dp| >= 1e-3``) and 1e-7 in elasticity units elsewhere.
+relative (python docs/sensitivity_check.py). The test demands 1e-5 relative (the issue's
+bound) wherever the elasticity is not negligible (``|p / V_cr dV_cr/dp| >= 1e-3``) and
+1e-7 in elasticity units elsewhere.
 """
 
 from __future__ import annotations
 
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -182,6 +184,9 @@ def test_mapping_interface_and_table() -> None:
     assert df.loc["k_x", "dVcr_dp"] == s["k_x"] and df.loc["k_x", "unit"] == "N/m"
     assert "delta0" in s.table(3) and len(s.table(3).splitlines()) == 5
     assert "V_cr=59.2234" in repr(s)
+    copy = pickle.loads(pickle.dumps(s))
+    assert dict(copy) == dict(s) and dict(copy.elasticity) == dict(s.elasticity)
+    assert dict(copy.frequency) == dict(s.frequency) and copy.eigenvalue == s.eigenvalue
 
 
 def test_kalker_and_simplified_differ_where_the_contact_enters() -> None:

@@ -126,6 +126,21 @@ class Sensitivities(Mapping[str, float]):
             raise AttributeError(f"Sensitivities is read-only (cannot set {name!r})")
         object.__setattr__(self, name, value)
 
+    def __reduce__(self) -> tuple[type[Sensitivities], tuple[object, ...]]:
+        # The read-only views do not pickle; rebuild from the data (for dask, multiprocessing).
+        return (
+            Sensitivities,
+            (
+                self.params,
+                self.critical_speed,
+                self.eigenvalue,
+                dict(self._d_speed),
+                dict(self.frequency),
+                self.contact,
+                self.hertz,
+            ),
+        )
+
     def __getitem__(self, name: str) -> float:
         try:
             return self._d_speed[name]
