@@ -42,10 +42,12 @@ from .params import PARAMETERS, BogieParams, ParameterInfo
 from .plotting import (  # matplotlib is imported only when a plot function is called
     plot_eigenvalues,
     plot_mode_shape,
+    plot_sensitivities,
     plot_stability_map,
     plot_time_history,
     track_modes,
 )
+from .sensitivity import Sensitivities, SensitivityError, SensitivityRow, sensitivities
 from .simulate import DEFAULT_X0, ContactHistory, Simulation, simulate
 from .stability import (
     CriticalMode,
@@ -72,6 +74,9 @@ __all__ = [
     "NonFiniteError",
     "NumericalError",
     "ParameterInfo",
+    "Sensitivities",
+    "SensitivityError",
+    "SensitivityRow",
     "Simulation",
     "StabilityMap",
     "SystemMatrices",
@@ -91,8 +96,10 @@ __all__ = [
     "mu_from_contact",
     "plot_eigenvalues",
     "plot_mode_shape",
+    "plot_sensitivities",
     "plot_stability_map",
     "plot_time_history",
+    "sensitivities",
     "simulate",
     "stability_intervals",
     "stability_map",
