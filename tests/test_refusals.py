@@ -126,6 +126,11 @@ PEIG = "bogie_rs.plot_eigenvalues"
 PTH = "bogie_rs.plot_time_history"
 PSM = "bogie_rs.plot_stability_map"
 REPORT = "bogie_rs.paper.write_paper_report"
+MC = "bogie_rs.monte_carlo"
+MCQ = "bogie_rs.MonteCarloResult.quantiles"
+MCP = "bogie_rs.MonteCarloResult.probability_below"
+MC_KX = {"k_x": ("normal", 5e5, 5e4)}
+MC_RESULT = br.monte_carlo(P, MC_KX, 20, seed=1)
 
 REFUSED: list[Any] = [
     # -- parameters ---------------------------------------------------------------------
@@ -402,6 +407,41 @@ REFUSED: list[Any] = [
         r"'nope' is not a valid value for cmap"),
     row(PSM, "levels a string", br.plot_stability_map, (MAP,), {"levels": "x"}, TypeError,
         r"levels.*'x'"),
+    # -- uncertainty --------------------------------------------------------------------
+    row(MC, "n = 0", br.monte_carlo, (P, MC_KX, 0, 1), None, ValueError,
+        r"n = 0 is invalid: it must be an integer in \[1, 100000000\]"),
+    row(MC, "seed negative", br.monte_carlo, (P, MC_KX, 10, -1), None, TypeError,
+        r"seed must be an integer >= 0, got -1"),
+    row(MC, "no distributions", br.monte_carlo, (P, {}, 10, 1), None, ValueError,
+        r"distributions must name at least one parameter"),
+    row(MC, "unknown parameter", br.monte_carlo, (P, {"kx": ("normal", 1.0, 1.0)}, 10, 1),
+        None, ValueError, UNKNOWN),
+    row(MC, "unknown distribution", br.monte_carlo, (P, {"k_x": ("gauss", 1.0, 1.0)}, 10, 1),
+        None, ValueError, r"distributions\['k_x'\]: unknown distribution 'gauss'; known:"),
+    row(MC, "wrong number of arguments", br.monte_carlo, (P, {"k_x": ("uniform", 1.0)}, 10, 1),
+        None, ValueError, r"'uniform' takes 2 numbers \(lo, hi\), got 1"),
+    row(MC, "negative sd", br.monte_carlo, (P, {"k_x": ("normal", 1.0, -1.0)}, 10, 1), None,
+        ValueError, r"distributions\['k_x'\] = \('normal', 1\.0, -1\.0\) is invalid: sd must"),
+    row(MC, "sample outside the allowed range", br.monte_carlo,
+        (P, {"k_x": ("normal", 1e5, 1e5)}, 100, 0), None, ValueError,
+        r"distributions\['k_x'\] gave sample \d+ = -[\d.e+]+, outside the allowed values of "
+        r"k_x \(finite and >= 0, N/m\)"),
+    row(MC, "unknown out_of_domain", br.monte_carlo, (P, MC_KX, 10, 1), {"out_of_domain": "x"},
+        ValueError, r"out_of_domain = 'x' is invalid: it must be one of 'raise', 'resample'"),
+    row(MC, "v_max = 0", br.monte_carlo, (P, MC_KX, 10, 1), {"v_max": 0.0}, ValueError,
+        VMAX.format(r"0\.0")),
+    row(MC, "failing sample", br.monte_carlo, (P, {"m_f": ("uniform", 1e-9, 2e-9)}, 2, 1),
+        None, br.ConvergenceError, r"monte_carlo sample 0 \(m_f=1\.\d+e-09\): finding a regular"),
+    row(MCQ, "q > 1", MC_RESULT.quantiles, (1.5,), None, ValueError,
+        r"q = 1\.5 is invalid: quantile levels must be in \[0, 1\]"),
+    row(MCQ, "q a string", MC_RESULT.quantiles, ("a",), None, TypeError,
+        r"q must be a probability or an array of them, got 'a'"),
+    row(MCP, "v above v_max", MC_RESULT.probability_below, (400.0,), None, ValueError,
+        r"v = 400\.0 is invalid: it must be <= v_max = 300\.0 m/s"),
+    row(MCP, "v = 0", MC_RESULT.probability_below, (0.0,), None, ValueError,
+        r"v = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row(MCP, "confidence = 1", MC_RESULT.probability_below, (50.0, 1.0), None, ValueError,
+        r"confidence = 1\.0 is invalid: it must be in \(0, 1\)"),
     # -- paper --------------------------------------------------------------------------
     row(REPORT, "params not a BogieParams", paper.write_paper_report, (TMP, 1), None,
         TypeError, r"params must be a BogieParams, got int"),

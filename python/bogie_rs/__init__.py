@@ -55,6 +55,7 @@ from .stability import (
     hopf_points,
     stability_intervals,
 )
+from .uncertainty import MonteCarloResult, Probability, monte_carlo
 
 __all__ = [
     "DEFAULT_X0",
@@ -69,9 +70,11 @@ __all__ = [
     "HopfPoint",
     "InternalError",
     "ModelComparison",
+    "MonteCarloResult",
     "NonFiniteError",
     "NumericalError",
     "ParameterInfo",
+    "Probability",
     "Simulation",
     "StabilityMap",
     "SystemMatrices",
@@ -88,6 +91,7 @@ __all__ = [
     "kalker_coefficients",
     "linearised_creep",
     "modal_properties",
+    "monte_carlo",
     "mu_from_contact",
     "plot_eigenvalues",
     "plot_mode_shape",
