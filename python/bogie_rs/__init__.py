@@ -38,6 +38,7 @@ from .model import (
     state_matrix,
     system_matrices,
 )
+from .optimise import Iterate, ModeSwitch, OptimisationResult, optimise
 from .params import PARAMETERS, BogieParams, ParameterInfo
 from .plotting import (  # matplotlib is imported only when a plot function is called
     plot_eigenvalues,
@@ -69,10 +70,13 @@ __all__ = [
     "CriticalMode",
     "HopfPoint",
     "InternalError",
+    "Iterate",
+    "ModeSwitch",
     "ModelComparison",
     "MonteCarloResult",
     "NonFiniteError",
     "NumericalError",
+    "OptimisationResult",
     "ParameterInfo",
     "Probability",
     "Simulation",
@@ -93,6 +97,7 @@ __all__ = [
     "modal_properties",
     "monte_carlo",
     "mu_from_contact",
+    "optimise",
     "plot_eigenvalues",
     "plot_mode_shape",
     "plot_stability_map",

@@ -3,6 +3,7 @@
     bogie-rs critical-speed [--params FILE] [--set NAME=VALUE ...] [--v-max V] [--json]
     bogie-rs eigen --speeds 55:65:11 [--params FILE] [--set NAME=VALUE ...] [--json]
     bogie-rs params [--params FILE] [--set NAME=VALUE ...]
+    bogie-rs optimise --bound NAME:LO:HI [--bound ...] [--params FILE] [--set ...] [--json]
     bogie-rs paper --out DIR [--params FILE] [--set NAME=VALUE ...] [--quick] [--format png,svg]
 
 Speeds are in m/s; every parameter is in SI units (``bogie-rs params --help`` lists them).
@@ -243,6 +244,92 @@ def _cmd_params(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_bound(text: str) -> tuple[str, tuple[float, float]]:
+    """``NAME:LO:HI`` -> (name, (lo, hi)), SI units."""
+    parts = text.split(":")
+    usage = f"--bound {text!r}: expected NAME:LO:HI in SI units, e.g. k_x:1e5:5e6"
+    if len(parts) != 3 or not parts[0]:
+        raise ValueError(usage)
+    try:
+        return parts[0], (float(parts[1]), float(parts[2]))
+    except ValueError:
+        raise ValueError(usage) from None
+
+
+def _cmd_optimise(args: argparse.Namespace) -> int:
+    from .optimise import optimise
+
+    p = _params(args)
+    bounds: dict[str, tuple[float, float]] = {}
+    for text in args.bound:
+        name, pair = _parse_bound(text)
+        if name in bounds:
+            raise ValueError(f"--bound {name}: given twice")
+        bounds[name] = pair
+    scale = {"auto": None, "log": True, "linear": False}[args.scale]
+    try:
+        r = optimise(
+            p,
+            bounds,
+            v_max=args.v_max,
+            contact=args.contact,
+            hertz=args.hertz,
+            max_iter=args.max_iter,
+            log_scale=scale,
+        )
+    except ImportError as exc:
+        print(f"bogie-rs: error: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(r.to_dict(), indent=2))
+        return 0
+    names = list(r.bounds)
+    units = {n: BogieParams.info(n).unit for n in names}
+    print(
+        f"bogie_rs {__version__}: maximise the critical speed over {', '.join(names)} "
+        f"(L-BFGS-B, analytic gradients), {args.contact} contact"
+    )
+    print(
+        f"parameters: {args.params or 'built-in default set'}"
+        + (f", with {' '.join(args.set)}" if args.set else "")
+    )
+    for n in names:
+        lo, hi = r.bounds[n]
+        print(
+            f"bound: {n} in [{lo:g}, {hi:g}] {units[n]} ({'log' if r.log_scale[n] else 'linear'})"
+        )
+
+    def point(q: BogieParams, vcr: float, active: dict[str, str | None] | None) -> str:
+        speed = (
+            "inf (stable up to v_max)"
+            if vcr == math.inf
+            else f"{vcr:.4f} m/s = {vcr * KMH_PER_MS:.2f} km/h"
+        )
+        vals = ", ".join(
+            f"{n} = {getattr(q, n):.6g} {units[n]}"
+            + (f" ({active[n]} bound)" if active and active[n] else "")
+            for n in names
+        )
+        return f"V_cr = {speed}  at {vals}"
+
+    print(f"start:   {point(r.start, r.start_critical_speed, None)}")
+    print(f"optimum: {point(r.params, r.critical_speed, dict(r.active_bounds))}")
+    print(f"status: {r.status} ({len(r.history) - 1} iterations, {r.n_evaluations} evaluations)")
+    print("iterations:")
+    head = "".join(f" {n + ' (' + units[n] + ')':>16}" for n in names)
+    print(f"  {'iter':>4} {'V_cr (m/s)':>12} {'f (Hz)':>9}{head}  mode")
+    for it in r.history:
+        vals = "".join(f" {it.values[n]:16.6g}" for n in names)
+        note = "switched" if it.mode_switch else ""
+        if it.modes_cross:
+            note = (note + ", " if note else "") + "two modes cross"
+        line = f"  {it.iteration:4d} {it.critical_speed:12.4f} {it.frequency:9.4f}{vals}  {note}"
+        print(line.rstrip())
+    for line in r.message.splitlines():
+        print(line)
+    return 0
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     from .paper import write_paper_report
 
@@ -371,6 +458,35 @@ def build_parser() -> argparse.ArgumentParser:
         help="print the built-in default set (bogie-rs params --default > bogie.toml)",
     )
     pa.set_defaults(func=_cmd_params)
+
+    op = sub.add_parser(
+        "optimise",
+        parents=[common],
+        help="the design within bounds that maximises the critical speed",
+        description="Maximise the critical speed over bounded parameters (SciPy's L-BFGS-B "
+        "with the analytic sensitivities; needs the optimise extra: pip install "
+        "'bogie_rs[optimise]'). Reports where the critical mode switches and whether the "
+        "optimum sits on such a switch (a kink) or V_cr reaches v_max (saturation).",
+    )
+    op.add_argument(
+        "--bound",
+        required=True,
+        action="append",
+        metavar="NAME:LO:HI",
+        help="a parameter and its bounds in SI units (repeatable), e.g. k_x:1e5:5e6",
+    )
+    op.add_argument(
+        "--scale",
+        choices=("auto", "log", "linear"),
+        default="auto",
+        help="optimise in log(p) or p; auto (default): log where hi/lo >= 10",
+    )
+    op.add_argument(
+        "--max-iter", type=int, default=100, metavar="N", help="iteration cap (default 100)"
+    )
+    _add_v_max(op)
+    op.add_argument("--json", action="store_true", help="print JSON instead of text")
+    op.set_defaults(func=_cmd_optimise)
 
     pp = sub.add_parser(
         "paper",
