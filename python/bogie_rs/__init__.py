@@ -47,6 +47,7 @@ from .plotting import (  # matplotlib is imported only when a plot function is c
     plot_time_history,
     track_modes,
 )
+from .sensitivity import Sensitivities, SensitivityError, SensitivityRow, sensitivities
 from .simulate import DEFAULT_X0, ContactHistory, Simulation, simulate
 from .stability import (
     CriticalMode,
@@ -79,6 +80,9 @@ __all__ = [
     "OptimisationResult",
     "ParameterInfo",
     "Probability",
+    "Sensitivities",
+    "SensitivityError",
+    "SensitivityRow",
     "Simulation",
     "StabilityMap",
     "SystemMatrices",
@@ -102,6 +106,7 @@ __all__ = [
     "plot_mode_shape",
     "plot_stability_map",
     "plot_time_history",
+    "sensitivities",
     "simulate",
     "stability_intervals",
     "stability_map",
