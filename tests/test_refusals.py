@@ -126,6 +126,8 @@ PEIG = "bogie_rs.plot_eigenvalues"
 PTH = "bogie_rs.plot_time_history"
 PSM = "bogie_rs.plot_stability_map"
 REPORT = "bogie_rs.paper.write_paper_report"
+OPT = "bogie_rs.optimise"
+OP = "bogie-rs optimise"
 MC = "bogie_rs.monte_carlo"
 MCQ = "bogie_rs.MonteCarloResult.quantiles"
 MCP = "bogie_rs.MonteCarloResult.probability_below"
@@ -442,6 +444,33 @@ REFUSED: list[Any] = [
         r"v = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
     row(MCP, "confidence = 1", MC_RESULT.probability_below, (50.0, 1.0), None, ValueError,
         r"confidence = 1\.0 is invalid: it must be in \(0, 1\)"),
+    # -- optimisation -------------------------------------------------------------------
+    row(OPT, "no bounds", br.optimise, (P, {}), None, ValueError,
+        r"bounds must name at least one parameter"),
+    row(OPT, "bounds not a mapping", br.optimise, (P, [("k_x", (1.0, 2.0))]), None, TypeError,
+        r"bounds must be a mapping \{name: \(lo, hi\)\}, got list"),
+    row(OPT, "unknown parameter", br.optimise, (P, {"kx": (1.0, 2.0)}), None, ValueError,
+        r"unknown parameter name\(s\) 'kx' \(did you mean 'k_x'\?\) in optimise\(\) bounds"),
+    row(OPT, "lo >= hi", br.optimise, (P, {"k_x": (2e6, 1e5)}), None, ValueError,
+        r"bounds\['k_x'\] = \(2000000\.0, 100000\.0\) is invalid: lo must be < hi"),
+    row(OPT, "bound outside the allowed range", br.optimise, (P, {"k_x": (-1.0, 1e6)}), None,
+        ValueError, r"bounds\['k_x'\] lo = -1\.0 is invalid: k_x must be finite and >= 0 \(N/m\)"),
+    row(OPT, "bound nan", br.optimise, (P, {"k_x": (1.0, math.nan)}), None, ValueError,
+        r"bounds\['k_x'\] hi = nan is invalid: it must be finite \(N/m\)"),
+    row(OPT, "bound not a pair", br.optimise, (P, {"k_x": (1.0,)}), None, TypeError,
+        r"bounds\['k_x'\] must be a pair \(lo, hi\) in N/m, got \(1\.0,\)"),
+    row(OPT, "log scale with lo = 0", br.optimise, (P, {"k_x": (0.0, 1e6)}), {"log_scale": True},
+        ValueError, r"log_scale for k_x needs bounds > 0, got lo = 0\.0"),
+    row(OPT, "log scale of an unbounded name", br.optimise, (P, {"k_x": (1.0, 1e6)}),
+        {"log_scale": ["k_y"]}, ValueError, r"log_scale names \['k_y'\] that have no bounds"),
+    row(OPT, "unknown target", br.optimise, (P, {"k_x": (1.0, 1e6)}), {"target": "x"},
+        ValueError, r"target = 'x' is invalid: it must be one of 'critical_speed'"),
+    row(OPT, "max_iter = 0", br.optimise, (P, {"k_x": (1.0, 1e6)}), {"max_iter": 0},
+        ValueError, r"max_iter = 0 is invalid: it must be an integer >= 1"),
+    row(OPT, "v_max = 0", br.optimise, (P, {"k_x": (1.0, 1e6)}), {"v_max": 0.0}, ValueError,
+        VMAX.format(r"0\.0")),
+    row(OPT, "params not a BogieParams", br.optimise, (1, {"k_x": (1.0, 1e6)}), None,
+        TypeError, PARAMS_TYPE.format("int")),
     # -- paper --------------------------------------------------------------------------
     row(REPORT, "params not a BogieParams", paper.write_paper_report, (TMP, 1), None,
         TypeError, r"params must be a BogieParams, got int"),
@@ -516,6 +545,21 @@ REFUSED: list[Any] = [
     row(PP, "--format unknown", bogie_rs_cli,
         ("paper", "--out", TMP, "--quick", "--format", "foo"), None, CliExit,
         r"exit 2: .*--format.*'foo'"),
+    row(OP, "--bound missing", bogie_rs_cli, ("optimise",), None, CliExit,
+        r"exit 2: .*the following arguments are required: --bound"),
+    row(OP, "--bound malformed", bogie_rs_cli, ("optimise", "--bound", "k_x:1"), None, CliExit,
+        r"exit 2: bogie-rs: error: --bound 'k_x:1': expected NAME:LO:HI in SI units"),
+    row(OP, "--bound not numbers", bogie_rs_cli, ("optimise", "--bound", "k_x:a:2"), None,
+        CliExit, r"exit 2: bogie-rs: error: --bound 'k_x:a:2': expected NAME:LO:HI"),
+    row(OP, "--bound twice", bogie_rs_cli,
+        ("optimise", "--bound", "k_x:1:2", "--bound", "k_x:1:3"), None, CliExit,
+        r"exit 2: bogie-rs: error: --bound k_x: given twice"),
+    row(OP, "--bound lo >= hi", bogie_rs_cli, ("optimise", "--bound", "k_x:2:1"), None, CliExit,
+        r"exit 2: bogie-rs: error: bounds\['k_x'\] = \(2\.0, 1\.0\) is invalid: lo must be"),
+    row(OP, "--bound unknown name", bogie_rs_cli, ("optimise", "--bound", "kx:1:2"), None,
+        CliExit, r"exit 2: bogie-rs: error: unknown parameter name\(s\) 'kx'"),
+    row(OP, "--scale unknown", bogie_rs_cli, ("optimise", "--bound", "k_x:1:2", "--scale", "x"),
+        None, CliExit, r"exit 2: .*argument --scale: invalid choice: 'x'"),
     row("bogie-rs", "unknown command", bogie_rs_cli, ("nonsense",), None, CliExit,
         r"exit 2: .*argument COMMAND: invalid choice: 'nonsense'"),
 ]  # fmt: skip

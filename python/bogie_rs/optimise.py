@@ -21,6 +21,17 @@ run across the point along every free parameter: an optimum on a switch is repor
 kink (:attr:`OptimisationResult.on_kink`), which the optimiser's stationarity test does not
 cover. If V_cr exceeds ``v_max`` inside the bounds, the target saturates (every such point
 is "stable up to v_max"): the result says so instead of claiming an optimum.
+
+Where :func:`bogie_rs.sensitivities` refuses because two modes cross together at V_cr
+(``SensitivityError`` with reason ``"simultaneous_crossing"``), the iterate is flagged
+(:attr:`Iterate.modes_cross`) and the optimiser is given the shortest vector of the convex
+hull of the two modes' gradients (each taken 1e-6 to 1e-3 away in z, on its own side): the
+steepest ascent direction of ``min(V_1, V_2)``, zero where the kink is a maximum.
+
+The optimum is local: L-BFGS-B follows the gradient from the start, so a V_cr with several
+maxima inside the bounds (e.g. m_f of the default set) can give a different one from
+another start. The best point evaluated is returned (iterates, line-search trials and the
+points of the bisections), with its V_cr recomputed exactly.
 """
 
 from __future__ import annotations
@@ -35,6 +46,7 @@ import numpy as np
 
 from . import _checks
 from .params import BogieParams, _unknown_name_error
+from .sensitivity import SensitivityError, sensitivities
 from .stability import DEFAULT_V_MAX, _analysis
 from .uncertainty import _in_domain
 
@@ -410,14 +422,64 @@ class _Problem:
         values = self.values(z)
         p = self.base.replace(**values)
         self.n_eval += 1
-        vcr, grad, freq, cross = self.sensitivity(
-            p, self.names, self.v_max, self.contact, self.hertz
-        )
-        grad_p = np.array([grad[n] for n in self.names], dtype=np.float64)
-        point = _Point(z, p, vcr, grad_p, grad_p * self.dp_dz(z, values), freq, cross)
+        cross = False
+        try:
+            vcr, grad_p, freq = self._gradient(p)
+            grad_z = grad_p * self.dp_dz(z, values)
+        except SensitivityError as exc:
+            if exc.reason == "stable":
+                vcr, freq = math.inf, math.nan
+                grad_p = grad_z = np.full(len(self.names), np.nan)
+            elif exc.reason == "unstable_at_low_speed":
+                vcr, freq = 0.0, math.nan
+                grad_p = grad_z = np.full(len(self.names), np.nan)
+            else:  # two modes cross together (a kink), or a degenerate crossing
+                vcr = float(exc.speed)
+                cross = exc.reason == "simultaneous_crossing"
+                grad_z, freq = self._nearby_gradient(z)
+                grad_p = grad_z / self.dp_dz(z, values)
+        point = _Point(z, p, vcr, grad_p, grad_z, freq, cross)
         self.cache[key] = point
         self._consider(point.z, p, vcr)
         return point
+
+    def _gradient(self, p: BogieParams) -> tuple[float, np.ndarray, float]:
+        s = self.sensitivity(p, v_max=self.v_max, contact=self.contact, hertz=self.hertz)
+        grad = np.array([s[n] for n in self.names], dtype=np.float64)
+        return float(s.critical_speed), grad, float(s.hunting_frequency)
+
+    def _nearby_gradient(self, z: np.ndarray) -> tuple[np.ndarray, float]:
+        """dV/dz where the sensitivities are undefined (two modes cross at V_cr): the
+        gradients of the modes on either side, from points shifted by ``delta`` along each
+        coordinate, combined into the shortest vector of their convex hull (the steepest
+        ascent direction of min(V_1, V_2); zero where the kink is a maximum)."""
+        for delta in (1e-6, 1e-5, 1e-4, 1e-3):
+            found: list[tuple[float, np.ndarray]] = []
+            for i in range(len(self.names)):
+                for sign in (-1.0, 1.0):
+                    zz = z.copy()
+                    zz[i] = min(max(z[i] + sign * delta, 0.0), 1.0)
+                    if zz[i] == z[i]:
+                        continue
+                    values = self.values(zz)
+                    try:
+                        _, g, f = self._gradient(self.base.replace(**values))
+                    except SensitivityError:
+                        continue
+                    found.append((f, g * self.dp_dz(zz, values)))
+            if not found:
+                continue
+            f1, g1 = found[0]
+            other = [(f, g) for f, g in found if abs(f - f1) > 1e-3 * f1]
+            if not other:
+                if delta < 1e-3:
+                    continue
+                return g1, f1
+            g2 = other[0][1]
+            diff = g2 - g1
+            t = float(np.clip(np.dot(diff, g2) / np.dot(diff, diff), 0.0, 1.0))
+            return t * g1 + (1.0 - t) * g2, f1
+        return np.zeros(len(self.names)), math.nan
 
     def _consider(self, z: np.ndarray, p: BogieParams, vcr: float) -> None:
         if self.best is None or vcr > self.best.vcr:
@@ -496,27 +558,6 @@ def _frequency_change(a: float, b: float) -> float:
     return abs(b - a)
 
 
-def _sensitivities_gradient(
-    p: BogieParams, names: list[str], v_max: float, contact: str, hertz: str
-) -> tuple[float, dict[str, float], float, bool]:
-    """(V_cr, dV_cr/dp per name, hunting frequency, modes cross) from the analytic
-    sensitivities; ``nan`` gradients where V_cr is ``inf`` or 0."""
-    from .stability import critical_speed
-
-    vcr = critical_speed(p, v_max, contact=contact, hertz=hertz)
-    if vcr == math.inf or vcr == 0.0:
-        return vcr, dict.fromkeys(names, math.nan), math.nan, False
-    from . import sensitivities as sensitivities_fn  # the analytic dV_cr/dp (issue 7)
-
-    s = sensitivities_fn(p, v_max=v_max, contact=contact, hertz=hertz)
-    return (
-        float(s.critical_speed),
-        {n: float(s[n]) for n in names},
-        float(s.hunting_frequency),
-        False,
-    )
-
-
 def optimise(
     params: BogieParams,
     bounds: Mapping[str, tuple[float, float]],
@@ -576,7 +617,7 @@ def optimise(
     b = _check_bounds(bounds)
     log = _check_log_scale(log_scale, b)
     max_iter = _check_max_iter(max_iter)
-    return _run(minimize, p, b, log, v_max, contact, hertz, max_iter, _sensitivities_gradient)
+    return _run(minimize, p, b, log, v_max, contact, hertz, max_iter, sensitivities)
 
 
 def _run(
