@@ -103,6 +103,7 @@ def test_kink_where_two_modes_cross() -> None:
     assert grid[k - 1] <= r.params.m_f <= grid[k + 1]
     assert r.on_kink and r.status == "kink" and r.kink is not None
     assert r.kink.kind == "kink" and "kink" in r.message and "gradient" in r.message
+    assert r.critical_speed == br.critical_speed(r.params)
     f_lo = br.critical_mode(P.replace(m_f=grid[k - 5])).frequency
     f_hi = br.critical_mode(P.replace(m_f=grid[k + 5])).frequency
     assert {round(r.kink.frequency_before, 1), round(r.kink.frequency_after, 1)} == {
@@ -135,7 +136,7 @@ def test_mode_switch_between_iterates_is_flagged() -> None:
     """WINDOW_SET at r0 = 0.515: the window's onset (~83 m/s, 4.4 Hz) is V_cr; raising r0
     closes the window and another mode (~141 m/s, 3.5 Hz) becomes critical. The optimiser
     crosses that switch on its way to the upper bound and says so."""
-    p = BogieParams(**WINDOW_SET).replace(k_s=400e3)
+    p = BogieParams(**WINDOW_SET).replace(k_s=400e3, r0=0.515)
     r = br.optimise(p, {"r0": (0.515, 0.545)})
     v = scan(p, "r0", np.linspace(0.515, 0.545, 601))
     assert r.critical_speed >= v.max() * (1 - 1e-9)
