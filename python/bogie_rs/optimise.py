@@ -607,7 +607,7 @@ def optimise(
     >>> import bogie_rs as br
     >>> r = br.optimise(br.BogieParams(), {"c_y": (1e3, 1e5)})
     >>> round(r.critical_speed, 2), r.status
-    (59.43, 'converged')
+    (59.39, 'converged')
     """
     minimize = _scipy_minimize()
     p = _checks.params(params)

@@ -32,7 +32,7 @@ import numbers
 import statistics
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -173,7 +173,8 @@ def _count(name: str, value: object, lo: int, hi: int) -> int:
     return v
 
 
-class Probability(NamedTuple):
+@dataclass(frozen=True)
+class Probability:
     """An estimated probability with its confidence interval."""
 
     estimate: float
