@@ -104,6 +104,13 @@ def test_kink_where_two_modes_cross() -> None:
     assert r.on_kink and r.status == "kink" and r.kink is not None
     assert r.kink.kind == "kink" and "kink" in r.message and "gradient" in r.message
     assert r.critical_speed == br.critical_speed(r.params)
+    # the last iterate is where sensitivities() refuses (two modes cross together); the
+    # gradient given there is the shortest in the hull of the two modes' gradients: ~0
+    last = r.history[-1]
+    assert last.modes_cross and abs(last.gradient["m_f"]) < 1e-12
+    with pytest.raises(br.SensitivityError) as info:
+        br.sensitivities(P.replace(**last.values))
+    assert info.value.reason == "simultaneous_crossing"
     f_lo = br.critical_mode(P.replace(m_f=grid[k - 5])).frequency
     f_hi = br.critical_mode(P.replace(m_f=grid[k + 5])).frequency
     assert {round(r.kink.frequency_before, 1), round(r.kink.frequency_after, 1)} == {
