@@ -43,6 +43,7 @@ from .params import PARAMETERS, BogieParams, ParameterInfo
 from .plotting import (  # matplotlib is imported only when a plot function is called
     plot_eigenvalues,
     plot_mode_shape,
+    plot_sensitivities,
     plot_stability_map,
     plot_time_history,
     track_modes,
@@ -104,6 +105,7 @@ __all__ = [
     "optimise",
     "plot_eigenvalues",
     "plot_mode_shape",
+    "plot_sensitivities",
     "plot_stability_map",
     "plot_time_history",
     "sensitivities",
