@@ -301,7 +301,7 @@ def _check_bounds(bounds: object) -> dict[str, tuple[float, float]]:
             continue
         pair = bounds[name]
         unit = BogieParams.info(name).unit
-        if not isinstance(pair, tuple | list) or len(pair) != 2:
+        if not isinstance(pair, tuple | list | np.ndarray) or len(pair) != 2:
             raise TypeError(f"bounds[{name!r}] must be a pair (lo, hi) in {unit}, got {pair!r}")
         lo = _checks.real(f"bounds[{name!r}] lo", pair[0], unit)
         hi = _checks.real(f"bounds[{name!r}] hi", pair[1], unit)
