@@ -38,6 +38,7 @@ from .model import (
     state_matrix,
     system_matrices,
 )
+from .optimise import Iterate, ModeSwitch, OptimisationResult, optimise
 from .params import PARAMETERS, BogieParams, ParameterInfo
 from .plotting import (  # matplotlib is imported only when a plot function is called
     plot_eigenvalues,
@@ -57,6 +58,7 @@ from .stability import (
     hopf_points,
     stability_intervals,
 )
+from .uncertainty import MonteCarloResult, Probability, monte_carlo
 
 __all__ = [
     "DEFAULT_X0",
@@ -70,10 +72,15 @@ __all__ = [
     "CriticalMode",
     "HopfPoint",
     "InternalError",
+    "Iterate",
+    "ModeSwitch",
     "ModelComparison",
+    "MonteCarloResult",
     "NonFiniteError",
     "NumericalError",
+    "OptimisationResult",
     "ParameterInfo",
+    "Probability",
     "Sensitivities",
     "SensitivityError",
     "SensitivityRow",
@@ -93,7 +100,9 @@ __all__ = [
     "kalker_coefficients",
     "linearised_creep",
     "modal_properties",
+    "monte_carlo",
     "mu_from_contact",
+    "optimise",
     "plot_eigenvalues",
     "plot_mode_shape",
     "plot_sensitivities",
