@@ -23,6 +23,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use crate::eigen::hopf_newton;
 use crate::eigen::modes::eigenvector;
 use crate::eigen::{eigenvalues, eigenvalues8};
 use crate::error::{BogieError, Result};
@@ -152,57 +153,100 @@ pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<([f64; 256], [f64; 256]
         return None;
     }
     let (mut f0, mut f1) = ([0.0; 256], [0.0; 256]);
-    // Row-major 16 x 16: rows are the equations (10 symmetric entries (p <= q), then 6
-    // antisymmetric ones (p < q)); columns the unknowns in the same order (R, then S).
-    // The basis matrices are R = e_i e_j^T + e_j e_i^T (one term if i = j) and
-    // S = e_i e_j^T - e_j e_i^T, so every product is a sum of outer products and each
-    // entry has a closed form.
-    for col in 0..16 {
-        let (i, j) = if col < 10 { SYM[col] } else { ANTI[col - 10] };
-        let two = i != j;
-        for row in 0..16 {
-            let (p, q) = if row < 10 { SYM[row] } else { ANTI[row - 10] };
-            let (v0, v1) = if col < 10 {
-                // R column: E1 = -(K R C^T + C R K^T), E2 = R K^T - K R.
-                if row < 10 {
-                    let krc = |c: &Mat4| {
-                        k[(p, i)] * c[(q, j)]
-                            + c[(p, i)] * k[(q, j)]
-                            + if two {
-                                k[(p, j)] * c[(q, i)] + c[(p, j)] * k[(q, i)]
-                            } else {
-                                0.0
-                            }
-                    };
-                    (-krc(&c0), -krc(&c1))
-                } else {
-                    let delta = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
-                    let rkt =
-                        delta(p, i) * k[(q, j)] + if two { delta(p, j) * k[(q, i)] } else { 0.0 };
-                    let kr =
-                        k[(p, i)] * delta(q, j) + if two { k[(p, j)] * delta(q, i) } else { 0.0 };
-                    (rkt - kr, 0.0)
-                }
-            } else {
-                let delta = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
-                // S column: E1 = K S - S K^T, E2 = -(C S + S C^T).
-                let m_s = |m: &Mat4| m[(p, i)] * delta(q, j) - m[(p, j)] * delta(q, i);
-                let s_mt = |m: &Mat4| delta(p, i) * m[(q, j)] - delta(p, j) * m[(q, i)];
-                if row < 10 {
-                    (m_s(&k) - s_mt(&k), 0.0)
-                } else {
-                    (-(m_s(&c0) + s_mt(&c0)), -(m_s(&c1) + s_mt(&c1)))
-                }
-            };
-            f0[row * 16 + col] = v0;
-            f1[row * 16 + col] = v1;
-        }
-    }
+    hopf_pencil_part(&k, &c0, true, &mut f0);
+    hopf_pencil_part(&k, &c1, false, &mut f1);
     Some((f0, f1))
 }
 
+/// One matrix of the 16 x 16 Hopf pencil ([`reduced_hopf_pencil`]), row-major into `out`:
+/// the part linear in the damping `c` and, if `with_k`, the part with `K` alone. So
+/// `F0 = part(K, C0, true)`, `F1 = part(K, C1, false)`, and `F0 + u F1` is (to rounding)
+/// `part(K, C0 + u C1, true)`.
+///
+/// Rows are the equations (10 symmetric entries (p <= q), then 6 antisymmetric ones
+/// (p < q)); columns the unknowns in the same order (R, then S). The basis matrices are
+/// R = e_i e_j^T + e_j e_i^T (one term if i = j) and S = e_i e_j^T - e_j e_i^T, so every
+/// product is a sum of outer products and each entry has a closed form.
+pub(crate) fn hopf_pencil_part(k: &Mat4, c: &Mat4, with_k: bool, out: &mut [f64; 256]) {
+    let kk: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| k[(i, j)]));
+    let cc: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
+    out.fill(0.0);
+    // `(m e_a)_b`-type terms: `at(m, x, y)` is m[x][y]; delta terms are written as branches.
+    for (row, &(p, q)) in SYM.iter().enumerate() {
+        let line = &mut out[row * 16..row * 16 + 16];
+        // R columns: -(K R C^T + C R K^T).
+        for (col, &(i, j)) in SYM.iter().enumerate() {
+            let mut v = kk[p][i] * cc[q][j] + cc[p][i] * kk[q][j];
+            if i != j {
+                v += kk[p][j] * cc[q][i] + cc[p][j] * kk[q][i];
+            }
+            line[col] = -v;
+        }
+        // S columns: K S - S K^T.
+        if with_k {
+            for (col, &(i, j)) in ANTI.iter().enumerate() {
+                let (mut ms, mut smt) = (0.0, 0.0);
+                if q == j {
+                    ms += kk[p][i];
+                }
+                if q == i {
+                    ms -= kk[p][j];
+                }
+                if p == i {
+                    smt += kk[q][j];
+                }
+                if p == j {
+                    smt -= kk[q][i];
+                }
+                line[10 + col] = ms - smt;
+            }
+        }
+    }
+    for (row, &(p, q)) in ANTI.iter().enumerate() {
+        let line = &mut out[(10 + row) * 16..(10 + row) * 16 + 16];
+        // R columns: R K^T - K R.
+        if with_k {
+            for (col, &(i, j)) in SYM.iter().enumerate() {
+                let (mut rkt, mut kr) = (0.0, 0.0);
+                if p == i {
+                    rkt += kk[q][j];
+                }
+                if q == j {
+                    kr += kk[p][i];
+                }
+                if i != j {
+                    if p == j {
+                        rkt += kk[q][i];
+                    }
+                    if q == i {
+                        kr += kk[p][j];
+                    }
+                }
+                line[col] = rkt - kr;
+            }
+        }
+        // S columns: -(C S + S C^T).
+        for (col, &(i, j)) in ANTI.iter().enumerate() {
+            let (mut ms, mut smt) = (0.0, 0.0);
+            if q == j {
+                ms += cc[p][i];
+            }
+            if q == i {
+                ms -= cc[p][j];
+            }
+            if p == i {
+                smt += cc[q][j];
+            }
+            if p == j {
+                smt -= cc[q][i];
+            }
+            line[10 + col] = -(ms + smt);
+        }
+    }
+}
+
 /// Index pairs of the symmetric (p <= q) and antisymmetric (p < q) 4 x 4 entries.
-const SYM: [(usize, usize); 10] = [
+pub(crate) const SYM: [(usize, usize); 10] = [
     (0, 0),
     (0, 1),
     (0, 2),
@@ -214,7 +258,7 @@ const SYM: [(usize, usize); 10] = [
     (2, 3),
     (3, 3),
 ];
-const ANTI: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+pub(crate) const ANTI: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
 
 /// Solves `A X = B` in place for a row-major `n x n` matrix `A` (destroyed) and an
 /// `n x n` right-hand side `B` (overwritten by X), Gaussian elimination with partial
@@ -383,7 +427,16 @@ fn nearest_upper(a: &Mat8, target: Complex64) -> Result<Option<Complex64>> {
         .copied())
 }
 
-/// Checks a candidate speed for a Hopf crossing and polishes it.
+/// The fast polish of candidate `v` ([`hopf_newton`]): the Hopf mode's frequency from
+/// the 16 x 16 pencil's kernel, then Newton's method on the 4 x 4 quadratic problem.
+/// `None` whenever it is not decisive; [`polish_hopf`] then decides.
+fn fast_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Option<HopfPoint> {
+    let w2 = hopf_newton::pencil_omega_squared(sm, 1.0 / v)?;
+    let scale = sm.at(v).amax().max(1.0);
+    hopf_newton::newton_quadratic(sm, v, w2.sqrt(), lo, hi, scale)
+}
+
+/// Checks a candidate speed for a Hopf crossing and polishes it on the 8 x 8 problem.
 ///
 /// `lo` and `hi` bound the search (the neighbouring candidates' midpoints).
 fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<HopfPoint>> {
@@ -555,6 +608,9 @@ impl<'a> Scan<'a> {
     /// between the neighbouring samples, else the raw candidate).
     fn boundary(&self, i: usize) -> Result<(f64, Option<HopfPoint>)> {
         let (lo, hi) = (self.samples[i], self.samples[i + 1]);
+        if let Some(h) = fast_hopf(self.sm, self.candidates[i], lo, hi) {
+            return Ok((h.speed, Some(h)));
+        }
         if let Some(h) = polish_hopf(self.sm, self.candidates[i], lo, hi)? {
             return Ok((h.speed, Some(h)));
         }
@@ -872,5 +928,155 @@ mod regression {
         assert!(max_real_part(&sm, vcr * (1.0 - 1e-9)).unwrap() < 0.0);
         assert!(max_real_part(&sm, vcr * (1.0 + 1e-9)).unwrap() > 0.0);
         super::tests::check_against_sweep(&p, 300.0, 3000);
+    }
+}
+
+#[cfg(test)]
+mod fast_polish {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::testing::random_sets;
+    use crate::params::BogieParams;
+
+    /// The window set of tests/param_sets.py: unstable on about (85.87, 102.91) and
+    /// (153.20, 300) m/s; and its narrow-window neighbour (about (94.271, 94.556) m/s).
+    fn window_sets() -> [BogieParams; 2] {
+        let w = BogieParams {
+            m_f: 6240.0,
+            m_r: 975.0,
+            I_f: 1460.0,
+            I_r: 1220.0,
+            k_x: 142000.0,
+            k_y: 647000.0,
+            c_x: 2570.0,
+            c_y: 9580.0,
+            k_s: 559000.0,
+            c_s: 38800.0,
+            K_b: 192000.0,
+            s: 0.387,
+            s_a: 1.46,
+            l: 1.41,
+            r0: 0.523,
+            delta0: 0.072,
+            Q: 106000.0,
+            mu_x: 54.9,
+            mu_y: 158.0,
+            ..BogieParams::default()
+        };
+        let narrow = BogieParams {
+            k_s: 419000.0,
+            r0: 0.533,
+            m_f: 6044.0,
+            ..w
+        };
+        [w, narrow]
+    }
+
+    /// Every candidate of `p`: (fast polish, robust polish).
+    type Polished = Vec<(Option<HopfPoint>, Option<HopfPoint>)>;
+    fn both_polishes(p: &BogieParams, v_max: f64) -> Polished {
+        let sm = simplified_state_matrices(p);
+        let scan = Scan::new(&sm, v_max).unwrap();
+        (0..scan.candidates.len())
+            .map(|i| {
+                let (v, lo, hi) = (scan.candidates[i], scan.samples[i], scan.samples[i + 1]);
+                (
+                    fast_hopf(&sm, v, lo, hi),
+                    polish_hopf(&sm, v, lo, hi).unwrap(),
+                )
+            })
+            .collect()
+    }
+
+    /// Whenever the fast path answers, the robust 8 x 8 path finds the same Hopf point:
+    /// speed to 1e-10, frequency to 1e-8, the same crossing direction.
+    fn check_agreement(polished: &Polished) -> (usize, usize) {
+        let (mut fast, mut robust) = (0, 0);
+        for (f, r) in polished {
+            robust += usize::from(r.is_some());
+            let Some(f) = f else { continue };
+            fast += 1;
+            let r = r.expect("the fast path found a Hopf point the robust one did not");
+            assert!(
+                (f.speed - r.speed).abs() <= 1e-10 * r.speed,
+                "{f:?} vs {r:?}"
+            );
+            assert!((f.eigenvalue.im - r.eigenvalue.im).abs() <= 1e-8 * r.eigenvalue.im);
+            assert_eq!(f.destabilising, r.destabilising, "{f:?} vs {r:?}");
+        }
+        (fast, robust)
+    }
+
+    #[test]
+    fn fast_polish_agrees_with_the_robust_path_on_random_sets() {
+        let (mut fast, mut robust) = (0, 0);
+        for p in random_sets(4242, 300) {
+            let (f, r) = check_agreement(&both_polishes(&p, 300.0));
+            fast += f;
+            robust += r;
+        }
+        // The fast path decides nearly every Hopf point.
+        assert!(
+            robust > 300 && fast * 100 >= robust * 98,
+            "{fast} of {robust}"
+        );
+    }
+
+    #[test]
+    fn fast_polish_agrees_on_restabilising_windows() {
+        for p in window_sets() {
+            let polished = both_polishes(&p, 300.0);
+            let (fast, robust) = check_agreement(&polished);
+            assert_eq!(fast, robust);
+            let directions: Vec<bool> = polished
+                .iter()
+                .filter_map(|(f, _)| f.map(|h| h.destabilising))
+                .collect();
+            // Up into the window, down out of it, up again.
+            assert!(
+                directions.windows(3).any(|w| w == [true, false, true]),
+                "{directions:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn fast_polish_declines_what_it_cannot_decide() {
+        let sm = simplified_state_matrices(&BogieParams::default());
+        let v = stability_analysis(&sm, 300.0).unwrap().critical_speed();
+        // A window that excludes the root: Newton leaves it, the robust path decides.
+        assert!(fast_hopf(&sm, v, 0.5 * v, v * (1.0 - 1e-7)).is_none());
+        assert!(fast_hopf(&sm, v, 0.5 * v, 1.5 * v).is_some());
+        // Not a root of the pencil: the kernel has no Hopf structure.
+        assert!(hopf_newton::pencil_omega_squared(&sm, 1.0 / (0.8 * v)).is_none());
+        // Singular K (no lateral or yaw stiffness at all): no reduced pencil.
+        let free = BogieParams {
+            k_x: 0.0,
+            k_y: 0.0,
+            k_s: 0.0,
+            K_b: 0.0,
+            delta0: 0.0,
+            ..BogieParams::default()
+        };
+        let smf = simplified_state_matrices(&free);
+        assert!(hopf_newton::pencil_omega_squared(&smf, 1.0 / 50.0).is_none());
+    }
+
+    #[test]
+    fn fast_polish_declines_neutral_saddles_and_off_axis_pairs() {
+        // Candidates that are no Hopf point (the robust path says None) are declined.
+        let mut declined = 0;
+        for p in random_sets(97531, 300) {
+            for (f, r) in both_polishes(&p, 300.0) {
+                if r.is_none() {
+                    assert!(f.is_none());
+                    declined += 1;
+                }
+            }
+        }
+        assert!(
+            declined > 0,
+            "no candidate without a Hopf point in the sample"
+        );
     }
 }

@@ -380,14 +380,22 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
                     }
                     // Column modification.
                     let imax = if nu < k + 3 { nu } else { k + 3 };
-                    for i in l..=imax {
-                        let mut pp = xx * h[idx(i, k)] + yy * h[idx(i, k + 1)];
-                        if k != nu - 1 {
-                            pp += zz * h[idx(i, k + 2)];
-                            h[idx(i, k + 2)] -= pp * r;
+                    let rows = h[l * n..(imax + 1) * n].chunks_exact_mut(n);
+                    if k != nu - 1 {
+                        for row in rows {
+                            let t = &mut row[k..k + 3];
+                            let pp = xx * t[0] + yy * t[1] + zz * t[2];
+                            t[2] -= pp * r;
+                            t[1] -= pp * q;
+                            t[0] -= pp;
                         }
-                        h[idx(i, k + 1)] -= pp * q;
-                        h[idx(i, k)] -= pp;
+                    } else {
+                        for row in rows {
+                            let t = &mut row[k..k + 2];
+                            let pp = xx * t[0] + yy * t[1];
+                            t[1] -= pp * q;
+                            t[0] -= pp;
+                        }
                     }
                 }
                 k += 1;

@@ -6,6 +6,7 @@
 //! reduced with `Schur::try_new` under an explicit cap; non-convergence is an error.
 
 pub mod critical;
+mod hopf_newton;
 pub mod hqr;
 pub mod modes;
 
