@@ -343,7 +343,7 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
         if !pivots_regular(pmin, pmax, 1e-12) {
             continue;
         }
-        let mus = crate::eigen::hqr::eigenvalues_in_place(&mut n, 16)?;
+        let mus = crate::eigen::hqr::eigenvalues_in_place_elimination(&mut n, 16)?;
         let mut out = Vec::new();
         for mu in mus {
             // u = u0 - 1/mu, V = 1/u = mu / (u0 mu - 1); mu = 1/u0 is V = inf (undamped).

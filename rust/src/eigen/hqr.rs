@@ -187,6 +187,75 @@ fn hessenberg_g(a: &mut [f64], order: impl Order) {
     }
 }
 
+/// Reduces the row-major matrix to upper Hessenberg form in place by Gaussian elimination
+/// with partial pivoting (stabilised elementary similarity transformations, EISPACK's
+/// `elmhes`); entries below the subdiagonal are set to zero.
+///
+/// Half the flops of [`hessenberg`] (`5/3 n^3` against `10/3 n^3`) and, like Gaussian
+/// elimination, backward stable in practice though not provably (the pivots bound each
+/// multiplier by 1, not the growth). For matrices whose eigenvalues are only a starting
+/// point: the 16 x 16 Hopf pencil, whose roots are polished afterwards.
+pub fn hessenberg_elimination(a: &mut [f64], n: usize) {
+    dispatch!(n, elmhes_g(a))
+}
+
+#[inline(always)]
+fn elmhes_g(a: &mut [f64], order: impl Order) {
+    let n = order.get();
+    let mut y_stack = [0.0; 64];
+    let mut y_heap = Vec::new();
+    let y: &mut [f64] = if n <= 64 {
+        &mut y_stack[..n]
+    } else {
+        y_heap.resize(n, 0.0);
+        &mut y_heap
+    };
+    for m in 1..n.saturating_sub(1) {
+        // Pivot: the largest entry of column m-1 on or below row m.
+        let (mut x, mut piv) = (0.0_f64, m);
+        for j in m..n {
+            if a[j * n + m - 1].abs() > x.abs() {
+                x = a[j * n + m - 1];
+                piv = j;
+            }
+        }
+        if piv != m {
+            for j in (m - 1)..n {
+                a.swap(piv * n + j, m * n + j);
+            }
+            for row in a.chunks_exact_mut(n) {
+                row.swap(piv, m);
+            }
+        }
+        if x == 0.0 {
+            continue;
+        }
+        // A <- L^-1 A: row i -= y_i row m (columns m..n), y_i = a[i, m-1] / x.
+        let mut any = false;
+        for i in (m + 1)..n {
+            let yi = a[i * n + m - 1] / x;
+            y[i] = yi;
+            a[i * n + m - 1] = 0.0;
+            if yi != 0.0 {
+                any = true;
+                let (upper, lower) = a.split_at_mut(i * n);
+                for (t, s) in lower[m..n].iter_mut().zip(&upper[m * n + m..m * n + n]) {
+                    *t -= yi * s;
+                }
+            }
+        }
+        if !any {
+            continue;
+        }
+        // A <- A L: column m += sum_i y_i column i, row by row (contiguous).
+        let ys = &y[m + 1..n];
+        for row in a.chunks_exact_mut(n) {
+            let dot: f64 = row[m + 1..n].iter().zip(ys).map(|(r, w)| r * w).sum();
+            row[m] += dot;
+        }
+    }
+}
+
 /// Eigenvalues of an upper Hessenberg matrix (destroyed) by the Francis double-shift QR
 /// iteration. At most [`max_iterations_per_eigenvalue`] iterations per deflation.
 pub fn hessenberg_eigenvalues(h: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
@@ -410,6 +479,20 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
 
 /// All eigenvalues of a row-major `n x n` real matrix (unsorted); the input is consumed.
 pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
+    eigenvalues_with(a, n, hessenberg)
+}
+
+/// [`eigenvalues_in_place`] with the cheaper Hessenberg reduction by elimination
+/// ([`hessenberg_elimination`]): for eigenvalues that are polished afterwards.
+pub fn eigenvalues_in_place_elimination(a: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
+    eigenvalues_with(a, n, hessenberg_elimination)
+}
+
+fn eigenvalues_with(
+    a: &mut [f64],
+    n: usize,
+    reduce: fn(&mut [f64], usize),
+) -> Result<Vec<Complex64>> {
     debug_assert_eq!(a.len(), n * n);
     if a.iter().any(|x| !x.is_finite()) {
         return Err(BogieError::NonFinite {
@@ -417,7 +500,7 @@ pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Result<Vec<Complex64>> {
         });
     }
     balance(a, n);
-    hessenberg(a, n);
+    reduce(a, n);
     let values = hessenberg_eigenvalues(a, n)?;
     if values
         .iter()
@@ -454,6 +537,41 @@ mod tests {
         let mut h = cyclic(8);
         let ev = hessenberg_eigenvalues(&mut h, 8).unwrap();
         assert_eq!(ev.len(), 8);
+    }
+
+    #[test]
+    fn elimination_reduction_keeps_the_eigenvalues() {
+        let mut state = 99_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for n in [5, 8, 16] {
+            for _ in 0..20 {
+                let a: Vec<f64> = (0..n * n).map(|_| next()).collect();
+                let mut h = a.clone();
+                hessenberg_elimination(&mut h, n);
+                for i in 2..n {
+                    for j in 0..i - 1 {
+                        assert_eq!(h[i * n + j], 0.0);
+                    }
+                }
+                let (mut x, mut y) = (a.clone(), a.clone());
+                let mut want = eigenvalues_in_place(&mut x, n).unwrap();
+                let mut got = eigenvalues_in_place_elimination(&mut y, n).unwrap();
+                crate::eigen::sort_eigenvalues(&mut want);
+                crate::eigen::sort_eigenvalues(&mut got);
+                for (w, g) in want.iter().zip(&got) {
+                    assert!((w - g).norm() < 1e-10, "n = {n}: {w} vs {g}");
+                }
+            }
+        }
+        // A zero column below the subdiagonal (nothing to eliminate) is left alone.
+        let mut h = vec![1.0, 2.0, 3.0, 0.0, 4.0, 5.0, 0.0, 6.0, 7.0];
+        hessenberg_elimination(&mut h, 3);
+        assert_eq!(h, vec![1.0, 2.0, 3.0, 0.0, 4.0, 5.0, 0.0, 6.0, 7.0]);
     }
 
     #[test]
