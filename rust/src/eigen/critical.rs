@@ -13,12 +13,28 @@
 //! 28 x 28 form ([`bialternate_candidates`]: with `B = L(A(V0))` invertible and `nu` an
 //! eigenvalue of `B^-1 L0`, the roots are `V = V0 (1 - 1/nu)`) is the fallback when the
 //! stiffness matrix is singular. Candidates also include neutral saddles (`lambda, -lambda`
-//! real) and pairs off the imaginary axis; each is checked on the 8 x 8 problem, and each
-//! Hopf speed is polished by Newton's method with the exact eigenvalue derivative (Brent's
-//! method on the tracked eigenvalue as the fallback), to rounding. Stability between
-//! consecutive candidates is constant; it is read from the spectral abscissa at one point
-//! of each segment, or follows from a transversal destabilising crossing out of a stable
-//! segment.
+//! real) and pairs off the imaginary axis, which the polish sorts out.
+//!
+//! Polishing a candidate (`Scan::boundary`) tries, in order:
+//! 1. the fast path (module `eigen::hopf_newton`): Newton's method on the 4 x 4 quadratic problem
+//!    `det(K - omega^2 I + i omega C(u)) = 0` in `(u, omega)`, started from the candidate and
+//!    the frequency read from the 16 x 16 pencil's kernel. One 4 x 4 complex inverse per
+//!    step. It declines (returns nothing) whenever it is not certain: the kernel has no
+//!    Hopf structure (neutral saddle, pair off the axis), `K` is singular, Newton does not
+//!    settle within `1e-6` of the candidate inside its window, or the crossing is nearly
+//!    tangential;
+//! 2. the 8 x 8 path (`polish_hopf`): is there an eigenvalue on the axis at the candidate
+//!    speed? If so, Newton's method on the tracked eigenvalue with the exact derivative
+//!    from right and left eigenvectors, and Brent's method on its real part when Newton is
+//!    not decisive (which also recognises touches: no sign change);
+//! 3. otherwise the sign change of the spectral abscissa between the neighbouring samples
+//!    (Brent), or the raw candidate.
+//!
+//! Each Hopf speed comes out to rounding. Stability between consecutive candidates is
+//! constant; it is read from the spectral abscissa at one point of each segment, or follows
+//! from a transversal destabilising crossing out of a stable segment. The full analysis and
+//! the first-crossing search run the same steps on the same candidates, so they agree
+//! bitwise.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;

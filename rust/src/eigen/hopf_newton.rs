@@ -23,6 +23,12 @@
 //! (`lambda`, `-lambda` real) gives `S = -lambda^2 P` (a negative `omega^2`) and a pair
 //! `lambda_i + lambda_j = 0` off the axis a complex ratio; both are left to the robust path.
 //!
+//! Why a converged answer can be trusted: every Hopf speed is a real root of the pencil, and
+//! the window `(lo, hi)` (midpoints to the neighbouring candidates) holds only this one, so
+//! a solution `(u, omega)` inside the window and within `1e-6` of the candidate is this
+//! candidate's Hopf point; the direction needs `Re d lambda / dV` well above its rounding
+//! noise, as on the 8 x 8 path.
+//!
 //! Everything here answers `None` when it is not certain (a zero pivot, no Hopf structure in
 //! the kernel, no convergence within the window, a nearly tangential crossing); the caller
 //! then uses the robust 8 x 8 path.
