@@ -359,24 +359,18 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
                 w = -0.4375 * s * s;
             }
             its += 1;
-            // Form the shift and look for two consecutive small subdiagonal elements.
+            // Look for two consecutive small subdiagonal elements (the test is invariant
+            // under scaling (p, q, r), so it runs on p h[m+1, m] and without divisions),
+            // then form the first column of the double shift at that row.
             let mut m = nu - 2;
-            let (mut p, mut q, mut r);
-            loop {
+            while m > l {
                 let z = h[idx(m, m)];
-                let rr = x - z;
-                let ss = y - z;
-                p = (rr * ss - w) / h[idx(m + 1, m)] + h[idx(m, m + 1)];
-                q = h[idx(m + 1, m + 1)] - z - rr - ss;
-                r = h[idx(m + 2, m + 1)];
-                let s = p.abs() + q.abs() + r.abs();
-                p /= s;
-                q /= s;
-                r /= s;
-                if m == l {
-                    break;
-                }
-                let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs());
+                let (rr, ss) = (x - z, y - z);
+                let sub = h[idx(m + 1, m)];
+                let p = (rr * ss - w) + h[idx(m, m + 1)] * sub;
+                let q = h[idx(m + 1, m + 1)] - z - rr - ss;
+                let r = h[idx(m + 2, m + 1)];
+                let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs()) * sub.abs();
                 let v =
                     p.abs() * (h[idx(m - 1, m - 1)].abs() + z.abs() + h[idx(m + 1, m + 1)].abs());
                 if u <= f64::EPSILON * v {
@@ -384,6 +378,15 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
                 }
                 m -= 1;
             }
+            let (mut p, mut q, mut r) = {
+                let z = h[idx(m, m)];
+                let (rr, ss) = (x - z, y - z);
+                let p = (rr * ss - w) / h[idx(m + 1, m)] + h[idx(m, m + 1)];
+                let q = h[idx(m + 1, m + 1)] - z - rr - ss;
+                let r = h[idx(m + 2, m + 1)];
+                let s = p.abs() + q.abs() + r.abs();
+                (p / s, q / s, r / s)
+            };
             for i in (m + 2)..=nu {
                 h[idx(i, i - 2)] = 0.0;
                 if i != m + 2 {
@@ -419,11 +422,14 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
                         h[idx(k, k - 1)] = -s * xk;
                     }
                     p += s;
-                    let xx = p / s;
-                    let yy = q / s;
-                    let zz = r / s;
-                    q /= p;
-                    r /= p;
+                    // (p, q, r) has |p| + |q| + |r| = 1 here, so s and p + s are of order 1
+                    // and their reciprocals are safe (two divisions instead of five).
+                    let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
+                    let xx = p * inv_s;
+                    let yy = q * inv_s;
+                    let zz = r * inv_s;
+                    q *= inv_p;
+                    r *= inv_p;
                     // Row modification (rows k, k+1, k+2 over columns k..=nu, as slices so
                     // that the loop runs without index checks).
                     let (upper, lower) = h.split_at_mut((k + 1) * n);
