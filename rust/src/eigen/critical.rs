@@ -1005,7 +1005,9 @@ mod fast_polish {
     }
 
     /// Whenever the fast path answers, the robust 8 x 8 path finds the same Hopf point:
-    /// speed to 1e-10, frequency to 1e-8, the same crossing direction.
+    /// speed to 1e-9, frequency to 1e-8, the same crossing direction. (Both are exact to
+    /// their conditioning: slow crossings at low speed, where `|A| ~ 1e7`, are determined
+    /// only to ~1e-10; on 20 000 random sets the worst difference was 1.5e-10.)
     fn check_agreement(polished: &Polished) -> (usize, usize) {
         let (mut fast, mut robust) = (0, 0);
         for (f, r) in polished {
@@ -1014,7 +1016,7 @@ mod fast_polish {
             fast += 1;
             let r = r.expect("the fast path found a Hopf point the robust one did not");
             assert!(
-                (f.speed - r.speed).abs() <= 1e-10 * r.speed,
+                (f.speed - r.speed).abs() <= 1e-9 * r.speed,
                 "{f:?} vs {r:?}"
             );
             assert!((f.eigenvalue.im - r.eigenvalue.im).abs() <= 1e-8 * r.eigenvalue.im);
@@ -1026,14 +1028,14 @@ mod fast_polish {
     #[test]
     fn fast_polish_agrees_with_the_robust_path_on_random_sets() {
         let (mut fast, mut robust) = (0, 0);
-        for p in random_sets(4242, 300) {
+        for p in random_sets(4242, 2000) {
             let (f, r) = check_agreement(&both_polishes(&p, 300.0));
             fast += f;
             robust += r;
         }
         // The fast path decides nearly every Hopf point.
         assert!(
-            robust > 300 && fast * 100 >= robust * 98,
+            robust > 1500 && fast * 100 >= robust * 99,
             "{fast} of {robust}"
         );
     }
