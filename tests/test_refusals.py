@@ -88,6 +88,10 @@ def row(
 
 
 CS = "bogie-rs critical-speed"
+#: No axlebox stiffness, bending, conicity: A has a triple zero eigenvalue (a Jordan chain)
+#: at every speed, so the Hopf pencils are singular at every shift (found by hypothesis).
+JORDAN_ZEROS = ("k_x", "k_y", "c_x", "c_s", "K_b", "s_a", "delta0")
+JORDAN_SET = br.BogieParams(**dict.fromkeys(JORDAN_ZEROS, 0.0))
 EI = "bogie-rs eigen"
 MP = "bogie-rs map"
 PA = "bogie-rs params"
@@ -207,9 +211,9 @@ REFUSED: list[Any] = [
         TypeError, r"lam.*'x'"),
     # -- stability ----------------------------------------------------------------------
     *_stability_rows("critical_speed", br.critical_speed),
-    row("bogie_rs.critical_speed", "tiny mass (Hopf pencil ill-conditioned)", br.critical_speed,
-        (br.BogieParams(m_f=1e-9),), None, br.ConvergenceError,
-        r"regular shift of the Hopf pencil on \(0, 300\] m/s did not converge"),
+    row("bogie_rs.critical_speed", "a zero eigenvalue triple at every speed",
+        br.critical_speed, (JORDAN_SET,), None, br.ConvergenceError,
+        r"Hopf pencil on \(0, 300\] m/s \(the pencil is singular at every shift tried"),
     *_stability_rows("hopf_points", br.hopf_points),
     *_stability_rows("stability_intervals", br.stability_intervals),
     *_stability_rows("critical_mode", br.critical_mode),
@@ -429,8 +433,9 @@ REFUSED: list[Any] = [
         CliExit, r"exit 2: .*argument --contact: invalid choice: 'x' \(choose from"),
     row(CS, "--hertz unknown", bogie_rs_cli, ("critical-speed", "--hertz", "x"), None, CliExit,
         r"exit 2: .*argument --hertz: invalid choice: 'x' \(choose from"),
-    row(CS, "numerical failure", bogie_rs_cli, ("critical-speed", "--set", "m_f=1e-9"), None,
-        CliExit, r"exit 3: bogie-rs: numerical failure: .*did not converge"),
+    row(CS, "numerical failure", bogie_rs_cli,
+        ("critical-speed", *(a for k in JORDAN_ZEROS for a in ("--set", f"{k}=0"))), None,
+        CliExit, r"exit 3: bogie-rs: numerical failure: finding a regular shift of the Hopf"),
     row(EI, "--speeds malformed", bogie_rs_cli, ("eigen", "--speeds", "1:2"), None, CliExit,
         r"exit 2: bogie-rs: error: --speeds '1:2': expected START:STOP:COUNT"),
     row(EI, "--speeds count 0", bogie_rs_cli, ("eigen", "--speeds", "1:2:0"), None, CliExit,
@@ -577,6 +582,10 @@ ACCEPTED: list[Any] = [
     _accept("det K < 0: V_cr = 0, no mode, unstable everywhere", _divergent, [BIG_K], None,
             lambda d: d["vcr"] == 0.0 and d["mode"] is None
             and d["intervals"] == [(0.0, br.stability.DEFAULT_V_MAX)]),
+    # Once a ConvergenceError ("no regular shift of the Hopf pencil"): the unequilibrated
+    # pivot tests rejected every shift. 62.24483829 m/s is the reference's sweep+bisection.
+    _accept("wheelset mass 1e-9 kg", br.critical_speed, [br.BogieParams(m_f=1e-9)], None,
+            lambda v: abs(v - 62.24483829) < 1e-5 * v),
     _accept("eigenvalues at 1e-9 m/s", br.eigenvalues, [P, 1e-9], None, _all_finite),
     _accept("eigenvalues of no speeds", br.eigenvalues, [P, []], None,
             lambda a: a.shape == (0, 8)),

@@ -124,8 +124,44 @@ const SHIFT_FRACTIONS: [f64; 6] = [
 ];
 
 /// Whether LU pivots span less than `1 / rel` (false for NaN): the matrix is regular enough.
+///
+/// Only meaningful on an equilibrated matrix ([`equilibrate`]): a regular matrix with rows
+/// of very different sizes (a wheelset mass of 1e-9 kg scales its rows of `M^-1 K` by 1e12)
+/// has pivots spread as widely as its rows.
 fn pivots_regular(min: f64, max: f64, rel: f64) -> bool {
     min.partial_cmp(&(rel * max)) == Some(std::cmp::Ordering::Greater)
+}
+
+/// The power of two nearest to `1 / m` (1 for a zero or non-finite `m`): an exact scale.
+fn inverse_power_of_two(m: f64) -> f64 {
+    if m > 0.0 && m.is_finite() {
+        (-m.log2().round()).exp2()
+    } else {
+        1.0
+    }
+}
+
+/// Equilibrates the row-major `n x n` system `A X = B` in place: `A <- Dr A Dc`,
+/// `B <- Dr B Dc`, with `Dr` scaling every row of `A` to a largest entry near 1 and then
+/// `Dc` every column (powers of two, so no rounding). The solution becomes
+/// `Dc^-1 X Dc`, similar to `X`: the same eigenvalues.
+fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) {
+    for r in 0..n {
+        let row_max = a[r * n..(r + 1) * n]
+            .iter()
+            .fold(0.0_f64, |m, x| m.max(x.abs()));
+        let f = inverse_power_of_two(row_max);
+        a[r * n..(r + 1) * n].iter_mut().for_each(|x| *x *= f);
+        b[r * n..(r + 1) * n].iter_mut().for_each(|x| *x *= f);
+    }
+    for c in 0..n {
+        let col_max = (0..n).fold(0.0_f64, |m, r| m.max(a[r * n + c].abs()));
+        let f = inverse_power_of_two(col_max);
+        for r in 0..n {
+            a[r * n + c] *= f;
+            b[r * n + c] *= f;
+        }
+    }
 }
 
 /// The 16 x 16 Hopf pencil of the second-order structure: `(F0 + u F1) z = 0`, `u = 1/V`.
@@ -146,8 +182,13 @@ pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<([f64; 256], [f64; 256]
     let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
     let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
     let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
-    let lu = k.lu();
-    let piv = lu.u().diagonal().map(f64::abs);
+    // Regularity of K judged on its rows equilibrated (M^-1 scales them by the masses).
+    let mut k_eq = k;
+    for r in 0..4 {
+        let f = inverse_power_of_two(k_eq.row(r).amax());
+        k_eq.row_mut(r).scale_mut(f);
+    }
+    let piv = k_eq.lu().u().diagonal().map(f64::abs);
     if !pivots_regular(piv.min(), piv.max(), 1e-10) {
         return None;
     }
@@ -295,6 +336,8 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
             *x = a0 + u0 * a1;
         }
         let mut n = f1;
+        // N's eigenvalues are unchanged (equilibrate gives Dc^-1 N Dc).
+        equilibrate(&mut b, &mut n, 16);
         let (pmin, pmax) = lu_solve_square(&mut b, &mut n, 16);
         if !pivots_regular(pmin, pmax, 1e-12) {
             continue;
@@ -327,6 +370,11 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
 /// A superset: neutral saddles, pairs off the axis and near-double (tangential) roots are
 /// included; [`stability_analysis`] sorts them out.
 pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
+    if sm.a1.iter().all(|&x| x == 0.0) {
+        // No creep damping (mu_x = mu_y = 0): A does not depend on V, so stability cannot
+        // change with speed (and the pencils, constant in V, are singular when K is).
+        return Ok(Vec::new());
+    }
     match reduced_candidates(sm, v_max)? {
         Some(c) => Ok(c),
         None => bialternate_candidates(sm, v_max),
@@ -340,15 +388,27 @@ pub fn bialternate_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>
     let scale = l0.amax().max(l1.amax() / v_max).max(f64::MIN_POSITIVE);
     for frac in SHIFT_FRACTIONS {
         let v0 = frac * v_max;
-        let b = &l0 + &l1 * (1.0 / v0);
-        let lu = b.clone().lu();
+        let mut b = &l0 + &l1 * (1.0 / v0);
+        // Equilibrated as in `equilibrate` (N becomes Dc^-1 N Dc: the same eigenvalues).
+        let mut rhs = l0.clone();
+        for r in 0..b.nrows() {
+            let f = inverse_power_of_two(b.row(r).amax());
+            b.row_mut(r).scale_mut(f);
+            rhs.row_mut(r).scale_mut(f);
+        }
+        for c in 0..b.ncols() {
+            let f = inverse_power_of_two(b.column(c).amax());
+            b.column_mut(c).scale_mut(f);
+            rhs.column_mut(c).scale_mut(f);
+        }
+        let lu = b.lu();
         // Reject a shift that is (nearly) a root itself: B would be singular.
         let u = lu.u();
         let pivots = u.diagonal().map(f64::abs);
         if pivots.min() <= 1e-12 * pivots.max().max(scale * 1e-300) {
             continue;
         }
-        let Some(n) = lu.solve(&l0) else { continue };
+        let Some(n) = lu.solve(&rhs) else { continue };
         let nus = eigenvalues(&n)?;
         let numax = nus.iter().map(|z| z.norm()).fold(0.0, f64::max);
         let mut out: Vec<f64> = Vec::new();
@@ -367,8 +427,16 @@ pub fn bialternate_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>
         out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
         return Ok(out);
     }
+    // Singular at every shift: a pair of eigenvalues sums to zero at every speed. Seen for
+    // a zero eigenvalue whose Jordan chain persists at every speed (a triple zero when
+    // k_x = k_y = c_x = c_s = K_b = s_a = delta0 = 0); its chain vectors depend on V, so
+    // it cannot be deflated by a fixed subspace. Refused (docs/errors.md).
     Err(BogieError::NoConvergence {
-        what: format!("finding a regular shift of the Hopf pencil on (0, {v_max}] m/s"),
+        what: format!(
+            "finding a regular shift of the Hopf pencil on (0, {v_max}] m/s (the pencil is \
+             singular at every shift tried: a pair of eigenvalues sums to zero at every \
+             speed, e.g. a multiple zero eigenvalue of a set without stiffness in some mode)"
+        ),
         max_iterations: SHIFT_FRACTIONS.len(),
     })
 }
@@ -389,7 +457,8 @@ fn nearest_upper(a: &Mat8, target: Complex64) -> Result<Option<Complex64>> {
 fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<HopfPoint>> {
     let a = sm.at(v);
     let ev = eigenvalues8(&a)?;
-    let scale = a.amax().max(1.0);
+    let graded = graded_factor(&ev);
+    let scale = (a.amax() * graded).max(1.0);
     // The eigenvalue nearest the imaginary axis among those with Im > 0.
     let Some(start) = ev
         .iter()
@@ -402,7 +471,7 @@ fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<Ho
     if start.re.abs() > 1e-5 * start.norm().max(1e-3 * scale) {
         return Ok(None); // lambda_i + lambda_j = 0 off the imaginary axis
     }
-    if let Some(h) = newton_hopf(sm, v, start, lo, hi)? {
+    if let Some(h) = newton_hopf(sm, v, start, lo, hi, graded)? {
         return Ok(Some(h));
     }
     // Fallback: Brent's method on the real part of the eigenvalue tracked from `start`
@@ -443,6 +512,7 @@ fn newton_hopf(
     start: Complex64,
     lo: f64,
     hi: f64,
+    graded: f64,
 ) -> Result<Option<HopfPoint>> {
     let (mut v, mut lam) = (v0, start);
     for _ in 0..MAX_NEWTON_STEPS {
@@ -458,7 +528,7 @@ fn newton_hopf(
         }
         let dl = num / den;
         // Rounding noise of Re(lambda) and the speed resolution it allows.
-        let noise = 16.0 * f64::EPSILON * a.amax().max(lam.norm());
+        let noise = 16.0 * f64::EPSILON * (a.amax() * graded).max(lam.norm());
         let decisive = dl.re.abs() * (hi - lo) > 1e3 * noise;
         let v_new = v - lam.re / dl.re;
         if !decisive || v_new.is_nan() || v_new <= lo || v_new >= hi {
@@ -486,10 +556,48 @@ fn newton_hopf(
 
 /// Whether the state matrix has an eigenvalue with a (numerically) positive real part.
 ///
-/// Real parts within `1e-13 max|A|` of zero are rounding noise and count as neutral.
+/// Real parts within `1e-13 max|A|` of zero (graded: [`noise_scale`]) are rounding noise
+/// and count as neutral.
 fn is_unstable(sm: &StateMatrices, v: f64) -> Result<bool> {
     let a = sm.at(v);
-    Ok(eigenvalues8(&a)?[0].re > 1e-13 * a.amax())
+    let ev = eigenvalues8(&a)?;
+    Ok(ev[0].re > 1e-13 * noise_scale(&a, &ev))
+}
+
+/// A real eigenvalue more than this factor above every other eigenvalue's modulus is a
+/// fast mode of a (nearly) massless body (e.g. `m_f = 1e-9` kg: `-c/m` ~ -3e14 1/s).
+const FAST_MODE_SEPARATION: f64 = 1e6;
+
+/// The size of `A` that sets the rounding noise of its slow eigenvalues, 1/s.
+///
+/// `max|A|`, times [`graded_factor`] when the spectrum has isolated fast real eigenvalues
+/// ([`FAST_MODE_SEPARATION`]). Such a graded matrix (rows of `M^-1 K`, `M^-1 C` scaled by
+/// a tiny mass) has huge entries, but they only make the fast modes: the slow eigenvalues,
+/// where Hopf crossings happen, come out of the balanced QR far more accurately than
+/// `eps max|A|`. Measured (scatter of Re lambda about a smooth fit over 1e-3 m/s at
+/// 62.24 m/s): 5.6e-6, 5.0e-8, 3.0e-10 1/s for `m_f` = 1e-9, 1e-6, 1e-3 kg, against
+/// `eps max|A|` = 4.2, 4.2e-3, 4.2e-6. Equal to `max|A|` otherwise.
+fn noise_scale(a: &Mat8, ev: &[Complex64; 8]) -> f64 {
+    a.amax() * graded_factor(ev)
+}
+
+/// `sqrt(slow radius / spectral radius)` (1 without isolated fast modes), the slow radius
+/// being the largest modulus left after the isolated fast real eigenvalues: the geometric
+/// mean of the normwise bound and the slow subsystem's scale, 300-1000 times the measured
+/// noise of [`noise_scale`] for `m_f` = 1e-9 and 1e-6 kg.
+fn graded_factor(ev: &[Complex64; 8]) -> f64 {
+    let mut mods: Vec<(f64, bool)> = ev.iter().map(|z| (z.norm(), z.im == 0.0)).collect();
+    mods.sort_by(|x, y| y.0.total_cmp(&x.0));
+    // The first gap wider than the separation below which only real eigenvalues lie.
+    for k in 1..mods.len() {
+        if !mods[k - 1].1 {
+            break;
+        }
+        if mods[k - 1].0 > FAST_MODE_SEPARATION * mods[k].0 {
+            return (mods[k].0 / mods[0].0).sqrt().max(f64::EPSILON);
+        }
+    }
+    1.0
 }
 
 /// Below this fraction of `v_max` crossings are not resolved: the state matrix grows like
@@ -872,5 +980,89 @@ mod regression {
         assert!(max_real_part(&sm, vcr * (1.0 - 1e-9)).unwrap() < 0.0);
         assert!(max_real_part(&sm, vcr * (1.0 + 1e-9)).unwrap() > 0.0);
         super::tests::check_against_sweep(&p, 300.0, 3000);
+    }
+}
+
+#[cfg(test)]
+mod graded {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::BogieParams;
+
+    /// A wheelset mass of 1e-9 kg scales two rows of `M^-1 K` by 1e12: the unequilibrated
+    /// pivot tests rejected every shift (ConvergenceError). The critical speed must be the
+    /// sign change of the spectral abscissa (62.2448... m/s by the NumPy reference's sweep).
+    #[test]
+    fn tiny_wheelset_mass_gives_the_sweep_critical_speed() {
+        let p = BogieParams {
+            m_f: 1e-9,
+            ..BogieParams::default()
+        };
+        let sm = simplified_state_matrices(&p);
+        assert!(reduced_hopf_pencil(&sm).is_some());
+        let sa = stability_analysis(&sm, 300.0).unwrap();
+        let vcr = sa.critical_speed();
+        // The slow eigenvalues carry rounding noise ~5e-6 1/s here (see noise_scale), so
+        // V_cr is known to ~1e-6 relative; the reference's bisection gives 62.24483829.
+        assert!((vcr - 62.24483829).abs() < 1e-5 * vcr, "V_cr = {vcr}");
+        assert!(max_real_part(&sm, vcr * (1.0 - 1e-5)).unwrap() < 0.0);
+        assert!(max_real_part(&sm, vcr * (1.0 + 1e-5)).unwrap() > 0.0);
+        assert_eq!(critical_speed(&sm, 300.0).unwrap().to_bits(), vcr.to_bits());
+        super::tests::check_against_sweep(&p, 300.0, 3000);
+        // The 28 x 28 fallback finds the same roots once equilibrated.
+        // (The 28 x 28 pencil also has roots at V = 0.)
+        let mut full = bialternate_candidates(&sm, 300.0).unwrap();
+        full.retain(|&v| v > 1e-3);
+        let reduced = reduced_candidates(&sm, 300.0).unwrap().unwrap();
+        assert_eq!(full.len(), reduced.len(), "{full:?} vs {reduced:?}");
+        for (x, y) in full.iter().zip(&reduced) {
+            assert!((x - y).abs() <= 1e-6 * x, "{x} vs {y}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod singular_pencils {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::BogieParams;
+
+    /// Found by the hypothesis tests: no axlebox stiffness, no bending, no conicity. A has
+    /// a triple zero eigenvalue (a Jordan chain) at every speed, so both Hopf pencils are
+    /// singular at every shift: refused with a ConvergenceError that says so.
+    #[test]
+    fn persistent_zero_jordan_chain_is_refused() {
+        let p = BogieParams {
+            k_x: 0.0,
+            k_y: 0.0,
+            c_x: 0.0,
+            c_s: 0.0,
+            K_b: 0.0,
+            s_a: 0.0,
+            delta0: 0.0,
+            ..BogieParams::default()
+        };
+        let sm = simplified_state_matrices(&p);
+        let err = critical_speed(&sm, 300.0).unwrap_err();
+        assert!(err.to_string().contains("singular at every shift"), "{err}");
+    }
+
+    /// mu_x = mu_y = 0: A does not depend on V; with K singular the pencils are constant
+    /// and singular. Stability is the same at every speed.
+    #[test]
+    fn speed_independent_state_matrix_has_no_candidates() {
+        let p = BogieParams {
+            k_y: 0.0,
+            c_x: 0.0,
+            c_y: 0.0,
+            k_s: 0.0,
+            s_a: 0.0,
+            mu_x: 0.0,
+            mu_y: 0.0,
+            ..BogieParams::default()
+        };
+        let sm = simplified_state_matrices(&p);
+        assert_eq!(hopf_candidates(&sm, 300.0).unwrap(), Vec::<f64>::new());
+        super::tests::check_against_sweep(&p, 300.0, 300);
     }
 }

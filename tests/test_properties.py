@@ -1,0 +1,246 @@
+"""Property-based tests over the whole parameter space (issue 6 item 3).
+
+Every parameter is drawn over its full allowed domain (``BogieParams.info(name).allowed``):
+a parameter allowed to be 0 is 0 in about one draw in six, otherwise any parameter is its
+default times ``10**e`` with ``e`` uniform in ``[-DECADES, DECADES]`` (so 12 orders of
+magnitude), and Poisson's ratio anywhere in ``[0, 0.5)``. The properties:
+
+- the eigenvalues equal the NumPy reference's (relative to the spectral radius);
+- ``critical_speed`` is ``0.0``, ``inf`` or a finite speed in ``(0, v_max)``, the
+  reference's spectral abscissa changes sign there (stable just below, unstable just
+  above), is negative on a grid below it, and ``inf`` means stable on a grid up to
+  ``v_max``;
+- ``stability_intervals``, ``hopf_points``, ``critical_mode`` are consistent with it and
+  finite;
+- ``stability_map``, ``critical_speed_grid`` and ``critical_speeds`` equal point-by-point
+  ``critical_speed`` calls bitwise.
+
+Examples run per property: the hypothesis profile of conftest.py (``dev`` by default,
+``ci`` with ``BOGIE_HYPOTHESIS_PROFILE=ci``) times ``EXAMPLE_FACTOR``. Cases hypothesis
+found are kept as explicit ``@example``s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+import bogie_rs as br
+from bogie_rs import BogieParams
+from bogie_rs import reference as ref
+
+from conftest import eigenvalue_disagreement
+
+DECADES = 6.0
+#: The properties below are cheap (a few ms an example): run this many times the profile's
+#: examples (dev: 10 -> 60; ci: 200 -> 1200).
+EXAMPLE_FACTOR = 6
+PROFILE_EXAMPLES = settings.default.max_examples
+SETTINGS = settings(max_examples=EXAMPLE_FACTOR * PROFILE_EXAMPLES)
+
+NAMES = BogieParams.names()
+DEFAULT = BogieParams()
+V_MAX = 300.0
+
+
+def _value(name: str) -> st.SearchStrategy[float]:
+    allowed = BogieParams.info(name).allowed
+    base = getattr(DEFAULT, name)
+    if name == "nu":
+        return st.floats(min_value=0.0, max_value=0.5, exclude_max=True)
+    scaled = st.floats(min_value=-DECADES, max_value=DECADES).map(lambda e: base * 10.0**e)
+    if ">= 0" in allowed:
+        return st.one_of(scaled, scaled, scaled, scaled, scaled, st.just(0.0))
+    assert "> 0" in allowed, (name, allowed)
+    return scaled
+
+
+#: Any parameter set of the allowed domain.
+param_sets = st.fixed_dictionaries({n: _value(n) for n in NAMES}).map(
+    lambda d: BogieParams(**d)
+)
+speeds = st.floats(min_value=-4.0, max_value=4.0).map(lambda e: 10.0**e)
+
+
+def _p(**changes: float) -> BogieParams:
+    return DEFAULT.replace(**changes)
+
+
+def tolerance(p: BogieParams, V: float) -> float:
+    """Rounding noise allowed on the reference's spectral abscissa at V, 1/s: 1e-10 of the
+    spectral radius (normwise; a zero eigenvalue pair of a mode without stiffness and
+    damping splits by ~sqrt(eps) of its neighbourhood, seen up to 5e-8 1/s)."""
+    return 1e-10 * float(np.abs(ref.eigenvalues(p, V)).max())
+
+
+# ---------------------------------------------------------------------------------------
+# Eigenvalues
+# ---------------------------------------------------------------------------------------
+
+#: Relative to the spectral radius. Double or defective eigenvalues (a zero stiffness
+#: gives a zero eigenvalue pair) are sensitive to sqrt(eps) of a perturbation.
+EIGEN_RTOL = 1e-6
+
+
+@SETTINGS
+@given(p=param_sets, V=speeds)
+@example(p=_p(m_f=1e-9), V=62.0)
+@example(p=_p(k_x=0.0, k_y=0.0, k_s=0.0, K_b=0.0), V=1.0)
+# found by hypothesis: A(V) = 0, every eigenvalue 0 (the comparison divided by 0)
+@example(
+    p=_p(k_x=0.0, k_y=0.0, c_x=0.0, c_y=0.0, k_s=0.0, c_s=0.0, K_b=0.0, mu_x=0.0, mu_y=0.0),
+    V=1.0,
+)
+def test_eigenvalues_match_reference(p: BogieParams, V: float) -> None:
+    lam = br.eigenvalues(p, V)
+    assert lam.shape == (8,) and np.all(np.isfinite(lam))
+    expected = ref.eigenvalues(p, V)
+    if not np.any(expected):  # A = 0 (no stiffness, damping or creep): all eigenvalues 0
+        assert not np.any(lam)
+        return
+    assert eigenvalue_disagreement(lam, expected) < EIGEN_RTOL
+
+
+# ---------------------------------------------------------------------------------------
+# Critical speed against the sign of the spectral abscissa
+# ---------------------------------------------------------------------------------------
+
+#: Relative offset of the speeds "just below" and "just above" V_cr.
+DELTA = 1e-5
+GRID = 40
+
+
+def has_persistent_zero_pair(p: BogieParams, v_max: float) -> bool:
+    """Whether two eigenvalues sum to ~0 at several speeds (the refused class: both Hopf
+    pencils singular at every speed), by the reference."""
+    for v in (v_max / 3, v_max / 2, v_max / 1.3):
+        lam = ref.eigenvalues(p, v)
+        sums = np.abs(lam[:, None] + lam[None, :])[np.triu_indices(8, 1)]
+        if sums.min() > 1e-4 * np.abs(lam).max():
+            return False
+    return True
+
+
+def critical_speed_or_refused(p: BogieParams, v_max: float = V_MAX) -> float | None:
+    """critical_speed, or None for the documented refusal (docs/errors.md: a pair of
+    eigenvalues summing to zero at every speed), which the reference must confirm."""
+    try:
+        return br.critical_speed(p, v_max)
+    except br.ConvergenceError as exc:
+        assert "singular at every shift" in str(exc), exc
+        assert has_persistent_zero_pair(p, v_max), p
+        return None
+
+
+def check_critical_speed(p: BogieParams, v_max: float) -> None:
+    vcr = critical_speed_or_refused(p, v_max)
+    if vcr is None:
+        return
+    intervals = br.stability_intervals(p, v_max)
+    assert vcr == (intervals[0][0] if intervals else math.inf)
+    for a, b in intervals:
+        assert 0.0 <= a < b <= v_max and math.isfinite(a) and math.isfinite(b)
+    floor = 1e-6 * v_max
+    g = ref.max_real_part
+    if vcr == 0.0:
+        v = 2 * floor
+        assert g(p, v) >= -tolerance(p, v), "V_cr = 0 but stable at the low-speed floor"
+        return
+    top = v_max if vcr == math.inf else vcr * (1 - DELTA)
+    for v in np.geomspace(2 * floor, top, GRID):
+        assert g(p, v) <= tolerance(p, v), f"unstable at {v} m/s below V_cr = {vcr}"
+    if vcr == math.inf:
+        return
+    assert floor <= vcr < v_max
+    below, above = vcr * (1 - DELTA), vcr * (1 + DELTA)
+    assert g(p, below) <= tolerance(p, below)
+    assert g(p, above) >= -tolerance(p, above)
+    # the crossing is resolved: some eigenvalue has Re > 0 a little further on
+    assert max(g(p, vcr * (1 + f)) for f in (1e-4, 1e-3, 1e-2)) > 0.0
+
+
+@SETTINGS
+@given(p=param_sets, v_max=st.sampled_from([V_MAX, 50.0, 3000.0]))
+@example(p=_p(m_f=1e-9), v_max=V_MAX)
+@example(p=_p(k_y=5e7), v_max=V_MAX)
+@example(p=_p(delta0=0.0), v_max=V_MAX)
+# found by hypothesis: a zero eigenvalue pair (no lateral stiffness or damping, no
+# conicity) whose rounding splits it by 5e-8 1/s in the reference at 1e-3 m/s
+@example(p=_p(k_y=0.0, c_y=0.0, delta0=0.0, nu=0.0), v_max=V_MAX)
+# found by hypothesis: a triple zero eigenvalue at every speed: refused (docs/errors.md)
+@example(
+    p=_p(k_x=0.0, k_y=0.0, c_x=0.0, c_s=0.0, K_b=0.0, s_a=0.0, delta0=0.0, nu=0.0), v_max=V_MAX
+)
+# found by hypothesis: A(V) = [[0, I], [0, 0]] exactly (every eigenvalue 0, Re = -0.0)
+@example(
+    p=_p(k_y=0.0, c_x=0.0, c_y=0.0, k_s=0.0, c_s=0.0, K_b=0.0, s_a=0.0, delta0=0.0, mu_x=0.0,
+         mu_y=0.0),
+    v_max=V_MAX,
+)  # fmt: skip
+# found by hypothesis: mu_x = mu_y = 0 makes A independent of V and, with K singular, both
+# Hopf pencils singular at every shift (was ConvergenceError); now inf or 0 from one sample
+@example(p=_p(k_y=0.0, c_x=0.0, c_y=0.0, k_s=0.0, s_a=0.0, mu_x=0.0, mu_y=0.0), v_max=V_MAX)
+def test_critical_speed_matches_the_spectral_abscissa(p: BogieParams, v_max: float) -> None:
+    check_critical_speed(p, v_max)
+
+
+@SETTINGS
+@given(p=param_sets)
+@example(p=_p(m_f=1e-9))
+def test_stability_results_are_finite(p: BogieParams) -> None:
+    vcr = critical_speed_or_refused(p)
+    if vcr is None:
+        return
+    assert vcr == 0.0 or vcr == math.inf or 0.0 < vcr < V_MAX
+    for h in br.hopf_points(p):
+        assert 0.0 < h.speed <= V_MAX
+        assert math.isfinite(h.eigenvalue.real) and math.isfinite(h.eigenvalue.imag)
+        assert h.eigenvalue.imag > 0.0
+    mode = br.critical_mode(p)
+    if mode is None:
+        assert vcr in (0.0, math.inf) or not any(h.speed == vcr for h in br.hopf_points(p))
+    else:
+        assert mode.speed == vcr
+        assert np.all(np.isfinite(mode.shape)) and math.isfinite(mode.frequency)
+
+
+# ---------------------------------------------------------------------------------------
+# Maps and sweeps equal point-by-point calls
+# ---------------------------------------------------------------------------------------
+
+
+@st.composite
+def maps(draw: st.DrawFn) -> tuple[BogieParams, str, list[float], str, list[float]]:
+    p = draw(param_sets)
+    x_name, y_name = draw(st.lists(st.sampled_from(NAMES), min_size=2, max_size=2, unique=True))
+    xs = draw(st.lists(_value(x_name), min_size=1, max_size=3))
+    ys = draw(st.lists(_value(y_name), min_size=1, max_size=3))
+    return p, x_name, xs, y_name, ys
+
+
+@SETTINGS
+@given(case=maps())
+def test_maps_equal_pointwise_calls(
+    case: tuple[BogieParams, str, list[float], str, list[float]],
+) -> None:
+    p, x_name, xs, y_name, ys = case
+    sets = [p.replace(**{x_name: x, y_name: y}) for x in xs for y in ys]
+    values = [critical_speed_or_refused(q) for q in sets]
+    if None in values:  # a refused point refuses the whole map, with the same error
+        with pytest.raises(br.ConvergenceError, match="singular at every shift"):
+            br.stability_map(p, x_name, xs, y_name, ys, progress=False)
+        return
+    m = br.stability_map(p, x_name, xs, y_name, ys, progress=False)
+    point = np.array(values).reshape(len(xs), len(ys))
+    bits = np.ascontiguousarray(point).view(np.uint64)
+    assert np.array_equal(np.ascontiguousarray(m.vcr).view(np.uint64), bits)
+    batch = br.critical_speeds(sets, progress=False).reshape(len(xs), len(ys))
+    assert np.array_equal(np.ascontiguousarray(batch).view(np.uint64), bits)
+    grid = br.critical_speed_grid(p, {x_name: xs, y_name: ys}, progress=False)
+    assert np.array_equal(np.ascontiguousarray(grid).view(np.uint64), bits)
+
+
