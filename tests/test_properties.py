@@ -26,14 +26,13 @@ import math
 
 import numpy as np
 import pytest
+from conftest import eigenvalue_disagreement
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import bogie_rs as br
 from bogie_rs import BogieParams
 from bogie_rs import reference as ref
-
-from conftest import eigenvalue_disagreement
 
 DECADES = 6.0
 #: The properties below are cheap (a few ms an example): run this many times the profile's
@@ -60,9 +59,7 @@ def _value(name: str) -> st.SearchStrategy[float]:
 
 
 #: Any parameter set of the allowed domain.
-param_sets = st.fixed_dictionaries({n: _value(n) for n in NAMES}).map(
-    lambda d: BogieParams(**d)
-)
+param_sets = st.fixed_dictionaries({n: _value(n) for n in NAMES}).map(lambda d: BogieParams(**d))
 speeds = st.floats(min_value=-4.0, max_value=4.0).map(lambda e: 10.0**e)
 
 
@@ -71,10 +68,11 @@ def _p(**changes: float) -> BogieParams:
 
 
 def tolerance(p: BogieParams, V: float) -> float:
-    """Rounding noise allowed on the reference's spectral abscissa at V, 1/s: 1e-10 of the
-    spectral radius (normwise; a zero eigenvalue pair of a mode without stiffness and
-    damping splits by ~sqrt(eps) of its neighbourhood, seen up to 5e-8 1/s)."""
-    return 1e-10 * float(np.abs(ref.eigenvalues(p, V)).max())
+    """Rounding noise allowed on the reference's spectral abscissa at V, 1/s:
+    ``2 sqrt(eps)`` of the spectral radius. A double or defective eigenvalue on the axis
+    (symmetric wheelsets, no conicity or creep) splits by ~sqrt(eps) of its neighbourhood;
+    hypothesis found splits of 1e-9 to 1.3e-9 of the radius (3.4e-8 and 8.1e-8 1/s)."""
+    return 2.0 * math.sqrt(np.finfo(float).eps) * float(np.abs(ref.eigenvalues(p, V)).max())
 
 
 # ---------------------------------------------------------------------------------------
@@ -168,6 +166,51 @@ def check_critical_speed(p: BogieParams, v_max: float) -> None:
 @example(p=_p(m_f=1e-9), v_max=V_MAX)
 @example(p=_p(k_y=5e7), v_max=V_MAX)
 @example(p=_p(delta0=0.0), v_max=V_MAX)
+# found by hypothesis (ci profile): neutral modes whose rounding split in the reference
+# exceeded a 1e-10 tolerance (now 2 sqrt(eps) of the spectral radius)
+@example(
+    p=_p(
+        m_f=843511987.7855237,
+        I_r=90000.0,
+        k_x=0.0,
+        c_x=0.0,
+        k_s=0.0,
+        s=1500000.0,
+        s_a=0.0,
+        l=0.0007905694150420948,
+        r0=45.0,
+        delta0=0.0,
+        Q=60.0,
+        mu_x=0.0,
+        mu_y=0.0004816148876436442,
+        E=6070272.1479455205,
+        nu=0.18645922112232227,
+    ),
+    v_max=V_MAX,
+)
+@example(
+    p=_p(
+        I_r=90000.0,
+        k_x=0.0,
+        c_x=0.0,
+        c_y=0.0,
+        k_s=1581138.8300841898,
+        c_s=0.0,
+        K_b=0.0,
+        s_a=0.0,
+        delta0=0.0,
+        mu_x=0.0,
+        mu_y=0.0,
+        nu=0.0,
+    ),
+    v_max=V_MAX,
+)
+# found by hypothesis: max|A| = 1.1e11 (s_a = 1e4 m) made the core's noise threshold
+# 1e-13 max|A| swallow Re lambda = 2e-4..0.2 1/s (unstable at every speed; was inf)
+@example(
+    p=_p(c_x=0.0, c_y=0.0, k_s=158113883.00841898, c_s=0.0, s_a=10000.0, mu_x=0.0, nu=0.0),
+    v_max=V_MAX,
+)
 # found by hypothesis: a zero eigenvalue pair (no lateral stiffness or damping, no
 # conicity) whose rounding splits it by 5e-8 1/s in the reference at 1e-3 m/s
 @example(p=_p(k_y=0.0, c_y=0.0, delta0=0.0, nu=0.0), v_max=V_MAX)
@@ -191,6 +234,35 @@ def test_critical_speed_matches_the_spectral_abscissa(p: BogieParams, v_max: flo
 @SETTINGS
 @given(p=param_sets)
 @example(p=_p(m_f=1e-9))
+# found by hypothesis: a double eigenvalue at the Hopf point; the eigenvector's inverse
+# iteration did not converge (ConvergenceError from critical_mode)
+@example(
+    p=_p(
+        I_f=0.09000000000000001,
+        k_x=0.0,
+        K_b=0.0,
+        s_a=0.0,
+        r0=0.045000000000000005,
+        Q=600000.0,
+        nu=0.0,
+    )
+)
+# found by hypothesis: critical_speed 295.947 m/s but stability_intervals empty
+@example(
+    p=_p(
+        m_r=1.5,
+        I_r=9000.0,
+        c_x=0.0,
+        k_s=5000000.0,
+        c_s=0.0,
+        K_b=0.0,
+        s_a=10000.0,
+        delta0=0.0,
+        Q=600.0,
+        mu_x=0.0,
+        nu=0.0,
+    )
+)
 def test_stability_results_are_finite(p: BogieParams) -> None:
     vcr = critical_speed_or_refused(p)
     if vcr is None:
@@ -242,5 +314,3 @@ def test_maps_equal_pointwise_calls(
     assert np.array_equal(np.ascontiguousarray(batch).view(np.uint64), bits)
     grid = br.critical_speed_grid(p, {x_name: xs, y_name: ys}, progress=False)
     assert np.array_equal(np.ascontiguousarray(grid).view(np.uint64), bits)
-
-

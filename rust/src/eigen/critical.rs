@@ -578,7 +578,22 @@ const FAST_MODE_SEPARATION: f64 = 1e6;
 /// 62.24 m/s): 5.6e-6, 5.0e-8, 3.0e-10 1/s for `m_f` = 1e-9, 1e-6, 1e-3 kg, against
 /// `eps max|A|` = 4.2, 4.2e-3, 4.2e-6. Equal to `max|A|` otherwise.
 fn noise_scale(a: &Mat8, ev: &[Complex64; 8]) -> f64 {
-    a.amax() * graded_factor(ev)
+    balanced_amax(a) * graded_factor(ev)
+}
+
+/// `max|D^-1 A D|` of the balanced matrix (what the QR iteration works on): the scale of
+/// its rounding errors. Found by the hypothesis tests: with `s_a = 1e4` m, `max|A|` is
+/// 1.1e11 1/s^2 while the eigenvalues are ~3e5 1/s, and a real part of 2e-4 1/s (agreeing
+/// to 1e-10 between the core and the reference) was taken for noise.
+fn balanced_amax(a: &Mat8) -> f64 {
+    let mut b = [0.0; 64];
+    for i in 0..8 {
+        for j in 0..8 {
+            b[i * 8 + j] = a[(i, j)];
+        }
+    }
+    crate::eigen::balance(&mut b, 8);
+    b.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
 /// `sqrt(slow radius / spectral radius)` (1 without isolated fast modes), the slow radius
@@ -683,16 +698,18 @@ impl<'a> Scan<'a> {
 pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAnalysis> {
     let scan = Scan::new(sm, v_max)?;
     let n = scan.candidates.len();
-    let unstable: Vec<bool> = (0..=n)
-        .map(|k| scan.segment_unstable(k))
-        .collect::<Result<_>>()?;
     let mut hopf_points = Vec::new();
     let mut intervals: Vec<(f64, f64)> = Vec::new();
-    let mut open = if unstable[0] { Some(0.0) } else { None };
+    let mut unstable = scan.segment_unstable(0)?;
+    let mut open = if unstable { Some(0.0) } else { None };
     for i in 0..n {
         let (speed, hopf) = scan.boundary(i)?;
+        // The same rule as `critical_speed` (found by the hypothesis tests: sampling every
+        // segment disagreed with it where a destabilising crossing leaves Re lambda within
+        // the rounding threshold, e.g. s_a = 1e4 m).
+        unstable = scan.next_unstable(i, unstable, hopf.as_ref())?;
         hopf_points.extend(hopf);
-        match (open, unstable[i + 1]) {
+        match (open, unstable) {
             (None, true) => open = Some(speed),
             (Some(start), false) => {
                 intervals.push((start, speed));
@@ -1064,5 +1081,32 @@ mod singular_pencils {
         let sm = simplified_state_matrices(&p);
         assert_eq!(hopf_candidates(&sm, 300.0).unwrap(), Vec::<f64>::new());
         super::tests::check_against_sweep(&p, 300.0, 300);
+    }
+
+    /// Found by the hypothesis tests: critical_speed gave 295.947 m/s (a destabilising Hopf
+    /// crossing) while stability_analysis sampled the segment after it as neutral and
+    /// reported no interval.
+    #[test]
+    fn first_crossing_and_full_analysis_agree_on_a_near_neutral_crossing() {
+        let p = BogieParams {
+            m_r: 1.5,
+            I_r: 9000.0,
+            c_x: 0.0,
+            k_s: 5e6,
+            c_s: 0.0,
+            K_b: 0.0,
+            s_a: 1e4,
+            delta0: 0.0,
+            Q: 600.0,
+            mu_x: 0.0,
+            nu: 0.0,
+            ..BogieParams::default()
+        };
+        let sm = simplified_state_matrices(&p);
+        let full = stability_analysis(&sm, 300.0).unwrap().critical_speed();
+        assert_eq!(
+            critical_speed(&sm, 300.0).unwrap().to_bits(),
+            full.to_bits()
+        );
     }
 }

@@ -44,6 +44,13 @@ pub fn eigenvector(a: &Mat8, lambda: Complex64) -> Result<CVec8> {
         }
         previous = x;
     }
+    // A defective (Jordan) eigenvalue: inverse iteration converges only like 1/k, and the
+    // shift bounds the residual near 1e-10 scale. Found by the hypothesis tests at a Hopf
+    // point with a double eigenvalue (I_f = 0.09, k_x = K_b = s_a = 0, Q = 6e5).
+    let residual = (a.map(Complex64::from) * x - x * lambda).norm();
+    if residual < 1e-8 * scale {
+        return Ok(x);
+    }
     Err(BogieError::NoConvergence {
         what: format!("inverse iteration for the eigenvector of {lambda}"),
         max_iterations: MAX_INVERSE_ITERATIONS,
