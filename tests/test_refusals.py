@@ -55,7 +55,7 @@ MATRICES = br.system_matrices(P)
 
 def _bad_toml(tmp: Path, text: str) -> str:
     path = tmp / "bad.toml"
-    path.write_text(text, encoding="utf-8")
+    path.write_text(text, encoding="utf-8", errors="surrogateescape")  # \udcff: byte 0xff
     return str(path)
 
 
@@ -124,7 +124,11 @@ BP = "bogie_rs.BogieParams"
 LOAD = "bogie_rs.BogieParams.load"
 SIMN = "bogie_rs.simulate"
 KC = "bogie_rs.kalker_coefficients"
+OVERFLOW = r"non-finite value in {}: the parameters overflow double precision"
 GRID = "bogie_rs.critical_speed_grid"
+#: 1e6 values: a 1e6 x 1e6 map would need 7.45e3 GiB for its result alone.
+BIG_AXIS = np.linspace(1e5, 1e7, 10**6)
+TOO_BIG = r"which would need {} GiB; the limit is [0-9.e+]+ GiB \(half the physical memory\)"
 SMAP = "bogie_rs.stability_map"
 PEIG = "bogie_rs.plot_eigenvalues"
 PTH = "bogie_rs.plot_time_history"
@@ -169,16 +173,33 @@ REFUSED: list[Any] = [
     row(LOAD, "TOML syntax error", _bad_toml, (TMP, "k_x = = 1\n"), None, ValueError,
         r"bad\.toml: not a valid TOML file: .*line 1"),
     row(LOAD, "value out of range", _bad_toml, (TMP, "k_x = -1.0\n"), None, ValueError,
-        r"bad\.toml: " + KX_RANGE),
+        r"bad\.toml: line 1: " + KX_RANGE),
     row(LOAD, "value an array", _bad_toml, (TMP, "k_x = [1.0]\n"), None, TypeError,
-        r"bad\.toml: key 'k_x' must be a number, not a table or array"),
+        r"bad\.toml: line 1: key 'k_x' must be a number, not a table or array"),
     row(LOAD, "value a string", _bad_toml, (TMP, "k_x = 'a'\n"), None, TypeError,
-        r"bad\.toml: parameter k_x must be a real number \(N/m\), got 'a'"),
+        r"bad\.toml: line 1: parameter k_x must be a real number \(N/m\), got 'a'"),
+    row(LOAD, "value a boolean", _bad_toml, (TMP, "m_f = 1.0\nk_x = true\n"), None, TypeError,
+        r"bad\.toml: line 2: parameter k_x must be a real number \(N/m\), got True"),
+    row(LOAD, "value a date", _bad_toml, (TMP, "k_x = 1979-05-27\n"), None, TypeError,
+        r"bad\.toml: line 1: parameter k_x must be a real number \(N/m\), got datetime"),
+    row(LOAD, "a table", _bad_toml, (TMP, "[k_x]\nvalue = 1.0\n"), None, TypeError,
+        r"bad\.toml: line 1: key 'k_x' must be a number, not a table or array"),
+    row(LOAD, "truncated file", _bad_toml, (TMP, "m_f = 1500.0\nk_x = 1.5e"), None, ValueError,
+        r"bad\.toml: not a valid TOML file: .*line 2"),
+    row(LOAD, "duplicate key", _bad_toml, (TMP, "k_x = 1.0\nk_x = 2.0\n"), None, ValueError,
+        r"bad\.toml: not a valid TOML file: .*line 2"),
+    row(LOAD, "not UTF-8", _bad_toml, (TMP, "k_x = 1.0 # \udcff\n"), None, ValueError,
+        r"bad\.toml: not a valid TOML file \(not UTF-8\)"),
+    row(LOAD, "Python code", _bad_toml, (TMP, "__import__('os').system('touch x')\n"), None,
+        ValueError, r"bad\.toml: not a valid TOML file: .*line 1"),
     row(LOAD, "unknown name", _bad_toml, (TMP, "kx = 1.0\n"), None, ValueError,
-        r"bad\.toml: " + UNKNOWN),
+        r"bad\.toml: line 1: " + UNKNOWN),
     # -- linear model -------------------------------------------------------------------
     row("bogie_rs.system_matrices", "params not a BogieParams", br.system_matrices, ("p",),
         None, TypeError, PARAMS_TYPE.format("str")),
+    row("bogie_rs.system_matrices", "entries overflow", br.system_matrices,
+        (br.BogieParams(l=1e200),), None, br.NonFiniteError,
+        OVERFLOW.format(r"the matrices M, C0, C1, K of eqs 7-10")),
     row("bogie_rs.system_matrices", "unknown contact", br.system_matrices, (P,),
         {"contact": "x"}, ValueError, CONTACT),
     row("bogie_rs.SystemMatrices.damping", "V = 0", MATRICES.damping, (0.0,), None, ValueError,
@@ -191,6 +212,11 @@ REFUSED: list[Any] = [
         r"V = -1\.0 is invalid: it must be finite and > 0 \(m/s\)"),
     row("bogie_rs.state_matrix", "V a string", br.state_matrix, (P, "a"), None, TypeError,
         r"V must be a real number \(m/s\), got 'a'"),
+    row("bogie_rs.state_matrix", "entries overflow", br.state_matrix,
+        (br.BogieParams(k_y=1e308), 10.0), None, br.NonFiniteError,
+        OVERFLOW.format(r"the state matrices A0, A1 of eq 15")),
+    row("bogie_rs.state_matrix", "A(V) overflows at V = 1e-310", br.state_matrix, (P, 1e-310),
+        None, br.NonFiniteError, OVERFLOW.format(r"the state matrix A\(V\) of eq 15")),
     row("bogie_rs.state_matrix", "unknown hertz", br.state_matrix, (P, 10.0), {"hertz": "x"},
         ValueError, HERTZ),
     row("bogie_rs.eigenvalues", "V = 0", br.eigenvalues, (P, 0.0), None, ValueError,
@@ -205,12 +231,18 @@ REFUSED: list[Any] = [
         r"V must contain real numbers \(m/s\), got dtype complex128"),
     row("bogie_rs.eigenvalues", "bool speed", br.eigenvalues, (P, True), None, TypeError,
         r"V must contain real numbers \(m/s\), got dtype bool"),
+    row("bogie_rs.eigenvalues", "too large for memory", br.eigenvalues,
+        (P, np.broadcast_to(1.0, (10**11,))), None, ValueError,
+        r"the speed array has 100000000000 points, " + TOO_BIG.format(r"2\.38e\+04")),
     row("bogie_rs.eigenvalues", "unknown contact", br.eigenvalues, (P, 10.0), {"contact": "x"},
         ValueError, CONTACT),
     row("bogie_rs.modal_properties", "not numbers", br.modal_properties, ("x",), None,
         TypeError, r"lam.*'x'"),
     # -- stability ----------------------------------------------------------------------
     *_stability_rows("critical_speed", br.critical_speed),
+    row("bogie_rs.critical_speed", "entries overflow", br.critical_speed,
+        (br.BogieParams(k_y=1e308),), None, br.NonFiniteError,
+        OVERFLOW.format(r"the state matrices A0, A1 of eq 15")),
     row("bogie_rs.critical_speed", "a zero eigenvalue triple at every speed",
         br.critical_speed, (JORDAN_SET,), None, br.ConvergenceError,
         r"Hopf pencil on \(0, 300\] m/s \(the pencil is singular at every shift tried"),
@@ -345,6 +377,9 @@ REFUSED: list[Any] = [
         ValueError, VMAX.format(r"0\.0")),
     row(GRID, "unknown contact", br.critical_speed_grid, (P, {"k_x": [1.0]}), {"contact": "x"},
         ValueError, CONTACT),
+    row(GRID, "too large for memory", br.critical_speed_grid,
+        (P, {"k_x": BIG_AXIS, "k_y": BIG_AXIS}), None, ValueError,
+        r"the grid has 1000000000000 points, " + TOO_BIG.format(r"7\.45e\+03")),
     row(GRID, "client not a dask Client", br.critical_speed_grid, (P, {"k_x": [1.0]}),
         {"client": 3}, TypeError, r"client must be a dask\.distributed\.Client, got int"),
     row("bogie_rs.critical_speeds", "a set not a BogieParams", br.critical_speeds, ([P, 3],),
@@ -353,6 +388,9 @@ REFUSED: list[Any] = [
         ValueError, VMAX.format(r"-1\.0")),
     row("bogie_rs.critical_speeds", "unknown hertz", br.critical_speeds, ([P],), {"hertz": "x"},
         ValueError, HERTZ),
+    row("bogie_rs.critical_speeds", "too large for memory", br.critical_speeds,
+        (range(10**11),), None, ValueError,
+        r"the list of sets has 100000000000 points, " + TOO_BIG.format(r"1\.71e\+04")),
     row("bogie_rs.critical_speeds", "client not a dask Client", br.critical_speeds, ([P],),
         {"client": "x"}, TypeError, r"client must be a dask\.distributed\.Client, got str"),
     row(SMAP, "same parameter twice", br.stability_map, (P, "k_x", [1.0], "k_x", [2.0]), None,
@@ -365,6 +403,8 @@ REFUSED: list[Any] = [
         ValueError, r"y_values\[0\] = .*nan.* for k_y is not finite"),
     row(SMAP, "value out of range", br.stability_map, (P, "k_x", [-1.0], "k_y", [1.0]), None,
         ValueError, KX_RANGE),
+    row(SMAP, "too large for memory", br.stability_map, (P, "k_x", BIG_AXIS, "k_y", BIG_AXIS),
+        None, ValueError, r"the grid has 1000000000000 points, " + TOO_BIG.format(r"7\.45e\+03")),
     row(SMAP, "v_max = 0", br.stability_map, (P, "k_x", [1.0], "k_y", [1.0]), {"v_max": 0.0},
         ValueError, VMAX.format(r"0\.0")),
     row("bogie_rs.StabilityMap.save", "unknown suffix", MAP.save, (f"{TMP}/m.txt",), None,

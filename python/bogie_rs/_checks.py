@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 
 import numpy as np
 
@@ -83,3 +84,26 @@ def choice(name: str, value: object, options: tuple[str, ...]) -> str:
 def contact_law(contact: object, hertz: object) -> tuple[str, str]:
     """Validated ``(contact, hertz)`` names."""
     return choice("contact", contact, CONTACTS), choice("hertz", hertz, HERTZ)
+
+
+def memory_limit() -> int:
+    """Bytes one request may allocate: half the machine's physical memory
+    (``os.sysconf``: SC_PHYS_PAGES x SC_PAGE_SIZE; 8 GiB where that is unavailable), the
+    rule :func:`bogie_rs.simulate` uses too."""
+    try:
+        phys = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        phys = 8 << 30
+    return int(phys) // 2
+
+
+def check_memory(what: str, count: int, bytes_each: int, advice: str) -> None:
+    """Refuse up front (``ValueError``) a request of ``count`` items of ``bytes_each``
+    bytes that would exceed :func:`memory_limit`, naming the size in GiB and the limit."""
+    need = count * bytes_each
+    limit = memory_limit()
+    if need > limit:
+        raise ValueError(
+            f"{what} has {count} points, which would need {need / 2**30:.3g} GiB; the limit "
+            f"is {limit / 2**30:.3g} GiB (half the physical memory): {advice}"
+        )

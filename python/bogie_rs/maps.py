@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence, Sized
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -155,6 +155,8 @@ def critical_speed_grid(
         values.append(arr)
     shape = tuple(len(v) for v in values)
     total = math.prod(shape)
+    # The result array, 8 bytes a point (chunks add only their own few thousand points).
+    _checks.check_memory("the grid", total, 8, "use fewer values or split the grid")
     base = p.to_array()
     if client is not None:
         calls = [
@@ -218,6 +220,9 @@ def critical_speeds(
     the ends, as :func:`bogie_rs.critical_speed`). ``client``: a dask.distributed client
     to run the chunks on (bitwise the same result).
     """
+    if isinstance(sets, Sized):
+        # The (n, 22) table of values and the result: 23 float64 a set.
+        _checks.check_memory("the list of sets", len(sets), 23 * 8, "split the list")
     rows = [_checks.params(s).to_array() for s in sets]
     contact, hertz = _checks.contact_law(contact, hertz)
     v_max = _checks.positive("v_max", v_max, "m/s")

@@ -146,6 +146,12 @@ def eigenvalues(
     p = _checks.params(p)
     contact, hertz = _checks.contact_law(contact, hertz)
     scalar = np.ndim(V) == 0
+    # The eigenvalues, complex128 (n, 8), held twice (core and NumPy): 256 bytes a speed.
+    try:
+        count = int(np.size(V))
+    except ValueError:  # ragged lists: refused by speed_array below
+        count = 0
+    _checks.check_memory("the speed array", count, 256, "split the speed array")
     speeds = _checks.speed_array(np.atleast_1d(np.asarray(V)) if scalar else V)
     out = _core.eigenvalues(p.to_array(), speeds, contact, hertz)
     return out[0] if scalar else out

@@ -13,6 +13,7 @@ import difflib
 import math
 import numbers
 import os
+import re
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -206,26 +207,32 @@ class BogieParams:
         """Read a TOML parameter file (flat ``name = value`` lines; missing names keep
         their defaults).
 
-        Errors name the file and the line (syntax) or the key (unknown name, wrong type,
-        value out of range). Nothing in the file is executed.
+        Errors name the file, the line and the key at fault: a TOML syntax error (also a
+        truncated file or a duplicate key), a file that is not UTF-8, an unknown name, a
+        value of the wrong type (string, boolean, date, table, array) or out of range.
+        Nothing in the file is executed (``tomllib`` only parses data).
         """
         path = Path(path)
+        raw = path.read_bytes()
         try:
-            with path.open("rb") as fh:
-                data = tomllib.load(fh)
+            text = raw.decode("utf-8")
+            data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
-            raise ValueError(f"{path}: not a valid TOML file: {exc}") from None
+            where = "" if "line" in str(exc) else f" (line {text.count(chr(10)) + 1}, the last)"
+            raise ValueError(f"{path}: not a valid TOML file: {exc}{where}") from None
         except UnicodeDecodeError as exc:
-            raise ValueError(f"{path}: not a valid TOML file: {exc}") from None
-        non_numbers = [k for k, v in data.items() if k in _INFO and isinstance(v, Mapping | list)]
-        if non_numbers:
-            raise TypeError(
-                f"{path}: key {non_numbers[0]!r} must be a number, not a table or array"
-            )
-        try:
-            return cls.from_dict(data)
-        except (TypeError, ValueError) as exc:
-            raise type(exc)(f"{path}: {exc}") from None
+            raise ValueError(f"{path}: not a valid TOML file (not UTF-8): {exc}") from None
+        for key, value in data.items():
+            where = f"{path}: {_line_of(text, key)}"
+            if key not in _INFO:
+                raise ValueError(f"{where}{_unknown_name_error([key], 'the file')}")
+            if isinstance(value, Mapping | list):
+                raise TypeError(f"{where}key {key!r} must be a number, not a table or array")
+            try:
+                cls.from_dict({key: value})
+            except (TypeError, ValueError) as exc:
+                raise type(exc)(f"{where}{exc}") from None
+        return cls.from_dict(data)
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the parameters as a commented TOML file that :meth:`load` reads back exactly."""
@@ -251,6 +258,17 @@ class BogieParams:
             return "BogieParams()  # default set"
         inner = ", ".join(f"{k}={v!r}" for k, v in changed.items())
         return f"BogieParams({inner})"
+
+
+def _line_of(text: str, key: str) -> str:
+    """``"line N: "`` of the line defining ``key`` (``key = ...``, quoted or as a table
+    header), or ``""`` if it cannot be found."""
+    k = re.escape(key)
+    pattern = re.compile(rf"""^\s*(?:\[+\s*)?(?:{k}|"{k}"|'{k}')\s*(?:=|\]|\.)""")
+    for number, line in enumerate(text.splitlines(), start=1):
+        if pattern.match(line):
+            return f"line {number}: "
+    return ""
 
 
 def _check_table_matches_dataclass() -> None:

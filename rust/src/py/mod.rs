@@ -36,7 +36,26 @@ fn linear_model(
     hertz: &str,
 ) -> Result<StateMatrices> {
     let p = params_from(array)?;
-    nonlinear::state_matrices_for(&p, ContactLaw::parse(contact, hertz)?)
+    let sm = nonlinear::state_matrices_for(&p, ContactLaw::parse(contact, hertz)?)?;
+    finite(
+        "the state matrices A0, A1 of eq 15",
+        sm.a0.iter().chain(sm.a1.iter()),
+    )?;
+    Ok(sm)
+}
+
+/// A NonFiniteError unless every value is finite: valid parameters whose combination
+/// overflows double precision (e.g. `k_y = 1e308`, `l = 1e200`) are refused here instead of
+/// passing infinities on (issue 6 item 2).
+fn finite<'a>(what: &str, mut values: impl Iterator<Item = &'a f64>) -> Result<()> {
+    if values.all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    Err(BogieError::NonFinite {
+        what: format!(
+            "{what}: the parameters overflow double precision (an entry is beyond 1.8e308)"
+        ),
+    })
 }
 
 fn mat_to_numpy<'py, const R: usize, const C: usize>(
@@ -81,7 +100,13 @@ fn system_matrices<'py>(
     let law = ContactLaw::parse(contact, hertz);
     let sys = errors::run(py, move || {
         let p = p?;
-        Ok(model::system_matrices(&p, &nonlinear::creep_for(&p, law?)?))
+        let sys = model::system_matrices(&p, &nonlinear::creep_for(&p, law?)?);
+        let all = [sys.m, sys.c0, sys.c1, sys.k];
+        finite(
+            "the matrices M, C0, C1, K of eqs 7-10",
+            all.iter().flat_map(|m| m.iter()),
+        )?;
+        Ok(sys)
     })?;
     let conv = |m: &Mat4| mat_to_numpy(py, m);
     Ok((conv(&sys.m), conv(&sys.c0), conv(&sys.c1), conv(&sys.k)))
@@ -99,7 +124,9 @@ fn state_matrix<'py>(
     let sm = linear_model(&params, contact, hertz);
     let a = errors::run(py, move || {
         check_speed("V", v)?;
-        Ok(sm?.at(v))
+        let a = sm?.at(v);
+        finite("the state matrix A(V) of eq 15", a.iter())?;
+        Ok(a)
     })?;
     Ok(mat_to_numpy(py, &a))
 }
@@ -283,6 +310,7 @@ fn simulate<'py>(
         match (law, method.as_str()) {
             (ContactLaw::Simplified, "rk4" | "analytic" | "dopri5") => {
                 let a = model::simplified_state_matrices(&p).at(v);
+                finite("the state matrix A(V) of eq 15", a.iter())?;
                 match method.as_str() {
                     "rk4" => Ok((integrate::rk4_linear(&a, x0, dt, n_steps)?, none)),
                     "analytic" => Ok((integrate::analytic(&a, x0, dt, n_steps)?, none)),
