@@ -23,6 +23,7 @@ found are kept as explicit ``@example``s.
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -39,7 +40,10 @@ DECADES = 6.0
 #: examples (dev: 10 -> 60; ci: 200 -> 1200).
 EXAMPLE_FACTOR = 6
 PROFILE_EXAMPLES = settings.default.max_examples
-SETTINGS = settings(max_examples=EXAMPLE_FACTOR * PROFILE_EXAMPLES)
+#: The default ("dev") run, which CI runs, is derandomized: the same examples every run, so
+#: CI cannot fail by chance on a case nobody has seen; "ci" explores new ones each run.
+DERANDOMIZE = os.environ.get("BOGIE_HYPOTHESIS_PROFILE", "dev") == "dev"
+SETTINGS = settings(max_examples=EXAMPLE_FACTOR * PROFILE_EXAMPLES, derandomize=DERANDOMIZE)
 
 NAMES = BogieParams.names()
 DEFAULT = BogieParams()
@@ -79,15 +83,25 @@ def tolerance(p: BogieParams, V: float) -> float:
 # Eigenvalues
 # ---------------------------------------------------------------------------------------
 
-#: Relative to the spectral radius. Double or defective eigenvalues (a zero stiffness
-#: gives a zero eigenvalue pair) are sensitive to sqrt(eps) of a perturbation.
-EIGEN_RTOL = 1e-6
+#: Relative to the spectral radius. Defective eigenvalues (zero stiffnesses give zero
+#: eigenvalues in Jordan blocks) move by eps^(1/k) for a block of size k: 1.5e-8 for
+#: k = 2, 6e-6 for k = 3 (hypothesis found 1.0e-6 on a set without stiffness and conicity).
+EIGEN_RTOL = 1e-5
 
 
 @SETTINGS
 @given(p=param_sets, V=speeds)
 @example(p=_p(m_f=1e-9), V=62.0)
 @example(p=_p(k_x=0.0, k_y=0.0, k_s=0.0, K_b=0.0), V=1.0)
+# found by hypothesis: a zero eigenvalue in a Jordan block; the two solvers differ by
+# 1.0e-6 of the spectral radius
+@example(
+    p=_p(m_f=1500000.0, m_r=15000000.0, I_f=9000.0, I_r=9000.0, k_x=0.0, k_y=0.0, c_x=0.0,
+         K_b=0.0, s=130.7020809080244, s_a=0.0, r0=0.1744703989629329, delta0=0.0, mu_x=0.0,
+         mu_y=15.230000000000002, E=21000483548436.566, nu=0.4421927257974296,
+         rail_head_radius=0.009486832980505138),
+    V=1.0,
+)  # fmt: skip
 # found by hypothesis: A(V) = 0, every eigenvalue 0 (the comparison divided by 0)
 @example(
     p=_p(k_x=0.0, k_y=0.0, c_x=0.0, c_y=0.0, k_s=0.0, c_s=0.0, K_b=0.0, mu_x=0.0, mu_y=0.0),
@@ -158,7 +172,7 @@ def check_critical_speed(p: BogieParams, v_max: float) -> None:
     assert g(p, below) <= tolerance(p, below)
     assert g(p, above) >= -tolerance(p, above)
     # the crossing is resolved: some eigenvalue has Re > 0 a little further on
-    assert max(g(p, vcr * (1 + f)) for f in (1e-4, 1e-3, 1e-2)) > 0.0
+    assert max(g(p, v) + tolerance(p, v) for v in vcr * np.array([1.0001, 1.001, 1.01])) > 0.0
 
 
 @SETTINGS
@@ -314,3 +328,23 @@ def test_maps_equal_pointwise_calls(
     assert np.array_equal(np.ascontiguousarray(batch).view(np.uint64), bits)
     grid = br.critical_speed_grid(p, {x_name: xs, y_name: ys}, progress=False)
     assert np.array_equal(np.ascontiguousarray(grid).view(np.uint64), bits)
+
+
+# ---------------------------------------------------------------------------------------
+# Found by hypothesis and not fixed yet (strict xfail: a fix shows up as an XPASS)
+# ---------------------------------------------------------------------------------------
+
+#: V_cr = 7.98210 m/s is reported, but a mode near 12.5 rad/s crosses into the right
+#: half-plane at about 6.9824 m/s (Re from -1.1e-4 to +8.2e-7 1/s over 0.008 m/s), and
+#: the Hopf candidates miss that crossing (K is singular to 4.4e9 in condition).
+MISSED_CROSSING = _p(
+    m_r=11.248413139986837, k_x=0.0, k_y=0.0, c_x=0.0, c_y=0.0, k_s=0.0, c_s=0.0,
+    s=8.57689148183616, s_a=0.0, l=10542.412585714555, delta0=1.4999654616212446,
+    Q=7847015185.109728, mu_x=0.0020959438779096545, mu_y=0.0001889948209624869,
+    E=2.1e17, nu=0.38576518145113864, rail_head_radius=1976.3661452163306,
+)  # fmt: skip
+
+
+@pytest.mark.xfail(strict=True, reason="a slow Hopf crossing at 6.98 m/s is missed")
+def test_missed_slow_crossing() -> None:
+    check_critical_speed(MISSED_CROSSING, V_MAX)

@@ -484,7 +484,14 @@ fn polish_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Result<Option<Ho
         let (a_, b_) = ((v - h).max(lo), (v + h).min(hi));
         let (fa, fb) = (tracked(a_)?, tracked(b_)?);
         if fa.is_finite() && fb.is_finite() && (fa <= 0.0) != (fb <= 0.0) {
-            let speed = brent(&tracked, a_, b_, fa, fb, 0.0)?;
+            let speed = match brent(&tracked, a_, b_, fa, fb, 0.0) {
+                Ok(speed) => speed,
+                // The pair became real inside the bracket (found by the hypothesis tests:
+                // NonFiniteError from the tracked NaN): not a clean Hopf crossing, so the
+                // caller takes the sign change of the spectral abscissa instead.
+                Err(BogieError::NonFinite { .. }) => return Ok(None),
+                Err(e) => return Err(e),
+            };
             let eigenvalue =
                 nearest_upper(&sm.at(speed), Complex64::new(0.0, start.im))?.unwrap_or(start);
             return Ok(Some(HopfPoint {

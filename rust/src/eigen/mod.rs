@@ -13,7 +13,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix};
 use num_complex::Complex64;
 
-use crate::error::Result;
+use crate::error::{BogieError, Result};
 
 pub use hqr::balance;
 
@@ -50,7 +50,22 @@ pub fn eigenvalues8(m: &crate::model::Mat8) -> Result<[Complex64; 8]> {
             a[i * 8 + j] = m[(i, j)];
         }
     }
-    let v = hqr::eigenvalues_in_place(&mut a, 8)?;
+    let v = match hqr::eigenvalues_in_place(&mut a, 8) {
+        Ok(v) => v,
+        // The transpose has the same eigenvalues and takes another rounding path through
+        // the QR iteration. Found by the hypothesis tests: a state matrix with entries from
+        // 5.6e2 to 2e10 and two close pairs near +-0.049i (Q = 6e9 N, l = 2500 m, V = 0.073
+        // m/s) hit the iteration cap; its transpose converges.
+        Err(BogieError::NoConvergence { .. }) => {
+            for i in 0..8 {
+                for j in 0..8 {
+                    a[i * 8 + j] = m[(j, i)];
+                }
+            }
+            hqr::eigenvalues_in_place(&mut a, 8)?
+        }
+        Err(e) => return Err(e),
+    };
     let mut out = [Complex64::new(0.0, 0.0); 8];
     out.copy_from_slice(&v);
     sort_eigenvalues(&mut out);
@@ -146,5 +161,36 @@ mod tests {
                 assert!(smin < 1e-11 * m.norm(), "sigma_min = {smin} for {z}");
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod regression {
+    use super::*;
+    use crate::model::simplified_state_matrices;
+    use crate::params::BogieParams;
+
+    /// Found by the hypothesis tests: the QR iteration hit its cap on this state matrix.
+    #[test]
+    fn qr_cap_on_a_widely_scaled_state_matrix_is_retried_on_the_transpose() {
+        let p = BogieParams {
+            m_r: 15000.0,
+            k_y: 0.0,
+            c_y: 0.0,
+            k_s: 0.0,
+            c_s: 0.0,
+            s_a: 0.0,
+            l: 2500.0,
+            Q: 6e9,
+            mu_x: 0.016890000000000002,
+            mu_y: 0.15230000000000002,
+            nu: 0.0,
+            ..BogieParams::default()
+        };
+        let a = simplified_state_matrices(&p).at(0.07308734884364324);
+        let mut direct: Vec<f64> = a.transpose().iter().copied().collect();
+        assert!(hqr::eigenvalues_in_place(&mut direct, 8).is_err());
+        let ev = eigenvalues8(&a).unwrap();
+        assert!((ev[0].im.abs() - 0.049).abs() < 1e-3, "{ev:?}");
     }
 }
