@@ -348,3 +348,29 @@ MISSED_CROSSING = _p(
 @pytest.mark.xfail(strict=True, reason="a slow Hopf crossing at 6.98 m/s is missed")
 def test_missed_slow_crossing() -> None:
     check_critical_speed(MISSED_CROSSING, V_MAX)
+
+
+#: V_cr = 0.0154965 m/s is reported (no Hopf point: a sign change of the spectral
+#: abscissa), but a real eigenvalue is already +5.8 1/s at 0.99 V_cr: it crosses zero
+#: earlier (K is singular: no stiffness at all, so a zero eigenvalue persists and a second
+#: one meets it), and the boundary is placed at the wrong sign change.
+MISPLACED_REAL_CROSSING = _p(
+    m_r=1500000000.0, k_x=0.0, k_y=0.0, c_x=0.0, k_s=0.0, c_s=0.0, K_b=0.0, s_a=0.0,
+    l=25000.0, mu_y=15230.000000000002, nu=0.0,
+)  # fmt: skip
+
+
+#: A third of the class (ci profile): V_cr = 4.6892 m/s with v_max = 3000, unstable at
+#: 1e-5 below it (k_s = 5e10 N/m, l = 250 km).
+WRONG_BOUNDARY = _p(
+    m_r=150.0, k_y=0.0, c_x=0.0, k_s=50000000000.0, c_s=0.0, s=8.435119877855236,
+    l=250000.0, Q=6000.0, mu_y=481.61488764364424, nu=0.0,
+)  # fmt: skip
+
+
+@pytest.mark.xfail(strict=True, reason="a stability boundary is misplaced")
+@pytest.mark.parametrize(
+    ("p", "v_max"), [(MISPLACED_REAL_CROSSING, V_MAX), (WRONG_BOUNDARY, 3000.0)]
+)
+def test_misplaced_boundary(p: BogieParams, v_max: float) -> None:
+    check_critical_speed(p, v_max)
