@@ -334,9 +334,12 @@ def test_maps_equal_pointwise_calls(
 # Found by hypothesis and not fixed yet (strict xfail: a fix shows up as an XPASS)
 # ---------------------------------------------------------------------------------------
 
-#: V_cr = 7.98210 m/s is reported, but a mode near 12.5 rad/s crosses into the right
-#: half-plane at about 6.9824 m/s (Re from -1.1e-4 to +8.2e-7 1/s over 0.008 m/s), and
-#: the Hopf candidates miss that crossing (K is singular to 4.4e9 in condition).
+#: Found by hypothesis: V_cr = 7.98210 m/s was reported, but a mode near 12.5 rad/s crosses
+#: into the right half-plane at 6.98378 m/s (Re from -1.1e-4 to +8.2e-7 1/s over 0.008
+#: m/s). The 16 x 16 pencil is ill-conditioned here (K singular to 4.4e9: its roots move by
+#: 10 % between shifts), and its candidate 7.86 was polished onto a mode touching the axis.
+#: Fixed: a Hopf point that does not explain the change of stability defers to the sign
+#: change of the spectral abscissa (critical.rs, Scan::change_speed).
 MISSED_CROSSING = _p(
     m_r=11.248413139986837, k_x=0.0, k_y=0.0, c_x=0.0, c_y=0.0, k_s=0.0, c_s=0.0,
     s=8.57689148183616, s_a=0.0, l=10542.412585714555, delta0=1.4999654616212446,
@@ -345,9 +348,10 @@ MISSED_CROSSING = _p(
 )  # fmt: skip
 
 
-@pytest.mark.xfail(strict=True, reason="a slow Hopf crossing at 6.98 m/s is missed")
-def test_missed_slow_crossing() -> None:
+def test_slow_crossing_of_an_ill_conditioned_pencil() -> None:
     check_critical_speed(MISSED_CROSSING, V_MAX)
+    expected = ref.critical_speed(MISSED_CROSSING)  # grid + bisection: 6.98378298...
+    assert abs(br.critical_speed(MISSED_CROSSING) - expected) < 1e-8 * expected
 
 
 #: V_cr = 0.0154965 m/s is reported (no Hopf point: a sign change of the spectral

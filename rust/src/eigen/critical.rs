@@ -680,6 +680,34 @@ impl<'a> Scan<'a> {
         }
     }
 
+    /// The speed at which stability changes across candidate `i` from `before` to `after`:
+    /// the polished `speed`, unless its Hopf point does not explain the change (none, or one
+    /// crossing the other way: another mode made the change); then the sign change of the
+    /// spectral abscissa between the neighbouring samples, if there is one. Found by the
+    /// hypothesis tests: an inaccurate candidate of an ill-conditioned pencil (K singular to
+    /// 4.4e9) was polished onto a mode touching the axis at 7.98 m/s while another mode had
+    /// crossed at 6.98 m/s.
+    fn change_speed(
+        &self,
+        i: usize,
+        before: bool,
+        after: bool,
+        speed: f64,
+        hopf: Option<&HopfPoint>,
+    ) -> Result<f64> {
+        let explained = hopf.is_some_and(|h| h.destabilising == after);
+        if before == after || explained {
+            return Ok(speed);
+        }
+        let (lo, hi) = (self.samples[i], self.samples[i + 1]);
+        let g = |v: f64| max_real_part(self.sm, v);
+        let (gl, gr) = (g(lo)?, g(hi)?);
+        if (gl <= 0.0) == (gr <= 0.0) {
+            return Ok(speed);
+        }
+        brent(g, lo, hi, gl, gr, 0.0)
+    }
+
     /// Candidate `i` polished: its Hopf point if it is one, and the speed to use as a
     /// stability boundary (the Hopf speed, else the sign change of the spectral abscissa
     /// between the neighbouring samples, else the raw candidate).
@@ -714,7 +742,9 @@ pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAna
         // The same rule as `critical_speed` (found by the hypothesis tests: sampling every
         // segment disagreed with it where a destabilising crossing leaves Re lambda within
         // the rounding threshold, e.g. s_a = 1e4 m).
-        unstable = scan.next_unstable(i, unstable, hopf.as_ref())?;
+        let next = scan.next_unstable(i, unstable, hopf.as_ref())?;
+        let speed = scan.change_speed(i, unstable, next, speed, hopf.as_ref())?;
+        unstable = next;
         hopf_points.extend(hopf);
         match (open, unstable) {
             (None, true) => open = Some(speed),
@@ -748,7 +778,7 @@ pub fn critical_speed(sm: &StateMatrices, v_max: f64) -> Result<f64> {
     for i in 0..scan.candidates.len() {
         let (speed, hopf) = scan.boundary(i)?;
         if scan.next_unstable(i, false, hopf.as_ref())? {
-            return Ok(speed);
+            return scan.change_speed(i, false, true, speed, hopf.as_ref());
         }
     }
     Ok(f64::INFINITY)
