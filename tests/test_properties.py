@@ -73,10 +73,13 @@ def _p(**changes: float) -> BogieParams:
 
 def tolerance(p: BogieParams, V: float) -> float:
     """Rounding noise allowed on the reference's spectral abscissa at V, 1/s:
-    ``2 sqrt(eps)`` of the spectral radius. A double or defective eigenvalue on the axis
-    (symmetric wheelsets, no conicity or creep) splits by ~sqrt(eps) of its neighbourhood;
-    hypothesis found splits of 1e-9 to 1.3e-9 of the radius (3.4e-8 and 8.1e-8 1/s)."""
-    return 2.0 * math.sqrt(np.finfo(float).eps) * float(np.abs(ref.eigenvalues(p, V)).max())
+    ``4 sqrt(eps rho max|A|)`` (rho the spectral radius). A double or defective eigenvalue
+    near the axis (no conicity, nearly no stiffness: a Jordan pair at 0) splits by about
+    ``sqrt(eps |A| rho)`` under rounding; hypothesis found both solvers scattering by up to
+    7.5e-6 1/s where this is 3.7e-6 (and 1.2e-9 of rho on other neutral sets)."""
+    rho = float(np.abs(ref.eigenvalues(p, V)).max())
+    amax = float(np.abs(ref.state_matrix(p, V)).max())
+    return 4.0 * math.sqrt(np.finfo(float).eps * rho * amax)
 
 
 # ---------------------------------------------------------------------------------------
@@ -121,8 +124,9 @@ def test_eigenvalues_match_reference(p: BogieParams, V: float) -> None:
 # Critical speed against the sign of the spectral abscissa
 # ---------------------------------------------------------------------------------------
 
-#: Relative offset of the speeds "just below" and "just above" V_cr.
-DELTA = 1e-5
+#: Relative offset of the speeds "just below" and "just above" V_cr (1e-4: the default
+#: set's Re lambda there, 1.2e-3 1/s, is ten times the tolerance).
+DELTA = 1e-4
 GRID = 40
 
 
@@ -180,6 +184,15 @@ def check_critical_speed(p: BogieParams, v_max: float) -> None:
 @example(p=_p(m_f=1e-9), v_max=V_MAX)
 @example(p=_p(k_y=5e7), v_max=V_MAX)
 @example(p=_p(delta0=0.0), v_max=V_MAX)
+# found by hypothesis (ci profile): a Jordan pair at 0 whose rounding scatter (7.5e-6 and
+# 4.5e-6 1/s in both solvers) exceeded 2 sqrt(eps) rho
+@example(
+    p=_p(
+        m_f=15000.0, m_r=15000.0, k_x=0.5, k_y=0.5, c_x=0.0, K_b=500.0, s=0.015, delta0=0.0, nu=0.0
+    ),
+    v_max=V_MAX,
+)
+@example(p=_p(k_x=50.0, k_y=0.5, c_x=0.0, K_b=5000.0, s_a=0.1, delta0=0.0, nu=0.0), v_max=V_MAX)
 # found by hypothesis (ci profile): neutral modes whose rounding split in the reference
 # exceeded a 1e-10 tolerance (now 2 sqrt(eps) of the spectral radius)
 @example(
@@ -372,9 +385,14 @@ WRONG_BOUNDARY = _p(
 )  # fmt: skip
 
 
-@pytest.mark.xfail(strict=True, reason="a stability boundary is misplaced")
+@pytest.mark.xfail(strict=True, reason="V_cr differs from the reference's (0.0, 1.695)")
 @pytest.mark.parametrize(
     ("p", "v_max"), [(MISPLACED_REAL_CROSSING, V_MAX), (WRONG_BOUNDARY, 3000.0)]
 )
 def test_misplaced_boundary(p: BogieParams, v_max: float) -> None:
+    # Within the rounding tolerance of check_critical_speed (these matrices reach 1e10,
+    # so it is wide), but the reference's sweep finds the instability much earlier.
     check_critical_speed(p, v_max)
+    expected = ref.critical_speed(p, v_max)
+    actual = br.critical_speed(p, v_max)
+    assert actual == expected or abs(actual - expected) < 1e-6 * expected
