@@ -37,8 +37,8 @@ from bogie_rs import reference as ref
 
 DECADES = 6.0
 #: The properties below are cheap (a few ms an example): run this many times the profile's
-#: examples (dev: 10 -> 60; ci: 200 -> 1200).
-EXAMPLE_FACTOR = 6
+#: examples (dev: 10 -> 500, about 40 s for the module; ci: 200 -> 10000).
+EXAMPLE_FACTOR = 50
 PROFILE_EXAMPLES = settings.default.max_examples
 #: The default ("dev") run, which CI runs, is derandomized: the same examples every run, so
 #: CI cannot fail by chance on a case nobody has seen; "ci" explores new ones each run.
@@ -163,11 +163,12 @@ def check_critical_speed(p: BogieParams, v_max: float) -> None:
     floor = 1e-6 * v_max
     g = ref.max_real_part
     if vcr == 0.0:
-        v = 2 * floor
+        v = 1.01 * floor
         assert g(p, v) >= -tolerance(p, v), "V_cr = 0 but stable at the low-speed floor"
         return
     top = v_max if vcr == math.inf else vcr * (1 - DELTA)
-    for v in np.geomspace(2 * floor, top, GRID):
+    lo = 1.01 * floor  # crossings below the floor are not resolved (a model limit)
+    for v in np.geomspace(lo, top, GRID) if top > lo else []:
         assert g(p, v) <= tolerance(p, v), f"unstable at {v} m/s below V_cr = {vcr}"
     if vcr == math.inf:
         return
@@ -238,6 +239,15 @@ def check_critical_speed(p: BogieParams, v_max: float) -> None:
     p=_p(c_x=0.0, c_y=0.0, k_s=158113883.00841898, c_s=0.0, s_a=10000.0, mu_x=0.0, nu=0.0),
     v_max=V_MAX,
 )
+# found by hypothesis: V_cr = 5.8e-4 m/s, just above the low-speed floor (3e-4 m/s): the
+# test's grid below V_cr started above it
+@example(
+    p=_p(m_r=15000.0, I_f=0.28460498941515416, I_r=0.09000000000000001, k_x=0.0, c_x=0.0,
+         k_s=0.0, K_b=50000000.0, s=0.15000000000000002, s_a=0.0, r0=2.3393704293702684,
+         delta0=0.0, Q=0.06, mu_y=152300.0, nu=4.2327844614929483e-66,
+         rail_head_radius=3e-07),
+    v_max=V_MAX,
+)  # fmt: skip
 # found by hypothesis: a zero eigenvalue pair (no lateral stiffness or damping, no
 # conicity) whose rounding splits it by 5e-8 1/s in the reference at 1e-3 m/s
 @example(p=_p(k_y=0.0, c_y=0.0, delta0=0.0, nu=0.0), v_max=V_MAX)
