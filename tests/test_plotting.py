@@ -438,7 +438,9 @@ def test_sensitivity_tornado_plot(tmp_path):
     assert [t.get_text() for t in ax.texts] == [f"{r.elasticity:+.3f}" for r in ranked]
     labels = [t.get_text() for t in ax.get_yticklabels()]
     assert labels == [plotting._symbol(r.name) for r in ranked]
-    assert labels[0] == r"$\delta_{0}$"  # the top bar
+    # the top bars: r0 and delta0, whose elasticities are exactly opposite (a tie kept in
+    # canonical order)
+    assert labels[:2] == [r"$r_{0}$", r"$\delta_{0}$"]
     assert "59.22 m/s" in ax.get_title()
     save_png(ax.figure, tmp_path / "tornado.png")
     _, given = plt.subplots()

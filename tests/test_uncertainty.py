@@ -189,11 +189,16 @@ def test_out_of_domain_refused_or_resampled() -> None:
 
 
 def test_a_failing_sample_is_named() -> None:
+    # No stiffness in some modes: a zero eigenvalue triple at every speed makes the Hopf
+    # pencil singular at every shift (docs/errors.md), whatever the sampled mass.
+    jordan = br.BogieParams(
+        **dict.fromkeys(("k_x", "k_y", "c_x", "c_s", "K_b", "s_a", "delta0"), 0.0)
+    )
     with pytest.raises(
         br.ConvergenceError,
-        match=r"monte_carlo sample 0 \(m_f=1\.0+\d*e-09\): finding a regular shift",
+        match=r"monte_carlo sample 0 \(m_f=1\d{3}\.\d+\): finding a regular shift",
     ):
-        br.monte_carlo(P, {"m_f": ("uniform", 1e-9, 1e-9 * (1 + 1e-15))}, 3, seed=0)
+        br.monte_carlo(jordan, {"m_f": ("uniform", 1000.0, 2000.0)}, 3, seed=0)
 
 
 def test_summary_and_pandas() -> None:

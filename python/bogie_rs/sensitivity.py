@@ -161,7 +161,12 @@ class Sensitivities(Mapping[str, float]):
         return self.eigenvalue.imag / (2.0 * math.pi)
 
     def ranked(self) -> list[SensitivityRow]:
-        """Every parameter's row, largest |elasticity| first (ties in canonical order)."""
+        """Every parameter's row, largest |elasticity| first.
+
+        Elasticities equal to 1e-9 relative count as ties and keep the canonical order of
+        :data:`PARAMETERS` (e.g. ``r0`` before ``delta0``, whose elasticities are exactly
+        opposite for the simplified law), so the order does not depend on rounding.
+        """
         values = self.params.to_dict()
         rows = [
             SensitivityRow(
@@ -174,7 +179,7 @@ class Sensitivities(Mapping[str, float]):
             )
             for info in PARAMETERS
         ]
-        return sorted(rows, key=lambda r: -abs(r.elasticity))
+        return sorted(rows, key=lambda r: -float(f"{abs(r.elasticity):.9g}"))
 
     def table(self, n: int | None = None) -> str:
         """The ranked table as fixed-width text (the first ``n`` rows, default all)."""

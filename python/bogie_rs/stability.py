@@ -118,6 +118,10 @@ def stability_intervals(
         ``(V_start, V_end)`` in m/s, increasing, disjoint. Inside each interval some
         eigenvalue has a positive real part; outside, none. ``V_start = 0.0`` if unstable
         at arbitrarily low speed; ``V_end = v_max`` if still unstable at ``v_max``.
+        An interval of zero length (``V_start == V_end``) is a touch: a pair reaches the
+        imaginary axis to rounding there (a tangency, or a window narrower than the Hopf
+        pencil resolves) and the speeds after it are stable; :func:`critical_speed`
+        returns ``V_start`` for it, as for any interval.
     """
     return _analysis(p, v_max, contact, hertz)[1]
 

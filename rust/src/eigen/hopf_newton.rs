@@ -181,7 +181,8 @@ fn inverse4(mut a: [[Complex64; 4]; 4]) -> Option<[[Complex64; 4]; 4]> {
 /// Newton's method for the Hopf point near the candidate speed `v` (m/s) from
 /// `omega0` (rad/s), on `det Q(i omega, 1/V) = 0`. `None` unless it converges to a speed
 /// inside `(lo, hi)` within `1e-6 v` of the candidate, with a crossing direction that the
-/// rounding errors cannot flip (`scale` bounds `|A|`, for the noise estimate).
+/// rounding errors cannot flip and a normwise rounding bound on the speed below `1e-7 V`
+/// (`scale` bounds `|A|`, for the noise estimate).
 pub(crate) fn newton_quadratic(
     sm: &StateMatrices,
     v: f64,
@@ -233,6 +234,16 @@ pub(crate) fn newton_quadratic(
             let decisive = dl.re.abs() * (hi - lo) > 1e3 * noise; // false for NaN
             if !decisive {
                 return None; // (nearly) tangential: the robust path decides
+            }
+            // The speed resolution the rounding of det Q allows: with a badly graded K
+            // (found by the property tests: Q = 7.8e9 N, l = 10.5 km, max|A| ~ 1e13 1/s^2)
+            // Newton converged 2.8e-8 relative off the sign change of the spectral
+            // abscissa. The balanced 8 x 8 path resolves such sets; here the fast path
+            // only answers when the (pessimistic, normwise) rounding bound on the speed is
+            // below 1e-7 relative.
+            let resolved = noise.partial_cmp(&(1e-7 * speed * dl.re.abs()));
+            if resolved != Some(std::cmp::Ordering::Less) {
+                return None; // also for NaN
             }
             return Some(HopfPoint {
                 speed,
