@@ -76,6 +76,19 @@ def _json_float(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
 
+def _print_header(args: argparse.Namespace, what: str) -> None:
+    """The first two lines of a text report: version, what is computed and with which
+    contact law, and where the parameters came from (file, --set overrides)."""
+    law_text = "simplified contact (eq 6)"
+    if args.contact == "kalker":
+        law_text = f"Kalker contact linearised at the centred position ({args.hertz} Hertz)"
+    print(f"bogie_rs {__version__}: {what}, {law_text}")
+    print(
+        f"parameters: {args.params or 'built-in default set'}"
+        + (f", with {' '.join(args.set)}" if args.set else "")
+    )
+
+
 def _cmd_critical_speed(args: argparse.Namespace) -> int:
     p = _params(args)
     v_max = args.v_max
@@ -118,14 +131,7 @@ def _cmd_critical_speed(args: argparse.Namespace) -> int:
         }
         print(json.dumps(out, indent=2))
         return 0
-    law_text = "simplified contact (eq 6)"
-    if args.contact == "kalker":
-        law_text = f"Kalker contact linearised at the centred position ({args.hertz} Hertz)"
-    print(f"bogie_rs {__version__}: linear 4-DOF bogie (Sen 2021), {law_text}")
-    print(
-        f"parameters: {args.params or 'built-in default set'}"
-        + (f", with {' '.join(args.set)}" if args.set else "")
-    )
+    _print_header(args, "linear 4-DOF bogie (Sen 2021)")
     if not intervals:
         kmh = v_max * KMH_PER_MS
         print(f"stable at every speed up to v_max = {v_max:g} m/s ({kmh:g} km/h): V_cr > v_max")
@@ -295,13 +301,9 @@ def _cmd_optimise(args: argparse.Namespace) -> int:
         return 0
     names = list(r.bounds)
     units = {n: BogieParams.info(n).unit for n in names}
-    print(
-        f"bogie_rs {__version__}: maximise the critical speed over {', '.join(names)} "
-        f"(L-BFGS-B, analytic gradients), {args.contact} contact"
-    )
-    print(
-        f"parameters: {args.params or 'built-in default set'}"
-        + (f", with {' '.join(args.set)}" if args.set else "")
+    _print_header(
+        args,
+        f"maximise the critical speed over {', '.join(names)} (L-BFGS-B, analytic gradients)",
     )
     for n in names:
         lo, hi = r.bounds[n]
@@ -388,14 +390,7 @@ def _cmd_sensitivities(args: argparse.Namespace) -> int:
         }
         print(json.dumps(out, indent=2))
         return 0
-    law_text = "simplified contact (eq 6)"
-    if args.contact == "kalker":
-        law_text = f"Kalker contact linearised at the centred position ({args.hertz} Hertz)"
-    print(f"bogie_rs {__version__}: sensitivities of the critical speed, {law_text}")
-    print(
-        f"parameters: {args.params or 'built-in default set'}"
-        + (f", with {' '.join(args.set)}" if args.set else "")
-    )
+    _print_header(args, "sensitivities of the critical speed")
     vcr = sens.critical_speed
     print(f"critical speed     V_cr = {vcr:.4f} m/s = {vcr * KMH_PER_MS:.2f} km/h")
     print(f"hunting frequency  f    = {sens.hunting_frequency:.4f} Hz")
