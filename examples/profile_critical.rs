@@ -24,7 +24,7 @@ fn main() {
         nc = std::hint::black_box(hopf_candidates(&sm, 300.0).unwrap()).len();
     }
     println!(
-        "candidates (28x28): {:.2} us ({nc} candidates)",
+        "candidates (16x16 pencil): {:.2} us ({nc} candidates)",
         t.elapsed().as_secs_f64() / n as f64 * 1e6
     );
     let t = Instant::now();
