@@ -319,10 +319,10 @@ pub(crate) const SYM: [(usize, usize); 10] = [
 ];
 pub(crate) const ANTI: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
 
-/// Solves `A X = B` in place for a row-major `n x n` matrix `A` (destroyed) and an
-/// `n x n` right-hand side `B` (overwritten by X), Gaussian elimination with partial
-/// pivoting. Returns the smallest and largest pivot magnitudes (0 pivot: singular).
-fn lu_solve_square(a: &mut [f64], b: &mut [f64], n: usize) -> (f64, f64) {
+/// Solves `A X = B` in place for a row-major `n x n` matrix `A` (destroyed) and a
+/// row-major `n x nrhs` right-hand side `B` (overwritten by X), Gaussian elimination with
+/// partial pivoting. Returns the smallest and largest pivot magnitudes (0 pivot: singular).
+pub(crate) fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64) {
     let (mut pmin, mut pmax) = (f64::INFINITY, 0.0_f64);
     for c in 0..n {
         let (mut best, mut arg) = (-1.0, c);
@@ -341,7 +341,9 @@ fn lu_solve_square(a: &mut [f64], b: &mut [f64], n: usize) -> (f64, f64) {
         if arg != c {
             for t in 0..n {
                 a.swap(c * n + t, arg * n + t);
-                b.swap(c * n + t, arg * n + t);
+            }
+            for t in 0..nrhs {
+                b.swap(c * nrhs + t, arg * nrhs + t);
             }
         }
         let inv = 1.0 / a[c * n + c];
@@ -358,8 +360,8 @@ fn lu_solve_square(a: &mut [f64], b: &mut [f64], n: usize) -> (f64, f64) {
             {
                 *x -= f * y;
             }
-            let (bu, bl) = b.split_at_mut(r * n);
-            for (x, y) in bl[..n].iter_mut().zip(&bu[c * n..c * n + n]) {
+            let (bu, bl) = b.split_at_mut(r * nrhs);
+            for (x, y) in bl[..nrhs].iter_mut().zip(&bu[c * nrhs..c * nrhs + nrhs]) {
                 *x -= f * y;
             }
         }
@@ -367,16 +369,19 @@ fn lu_solve_square(a: &mut [f64], b: &mut [f64], n: usize) -> (f64, f64) {
     // Back substitution, row by row from the bottom.
     for c in (0..n).rev() {
         let inv = 1.0 / a[c * n + c];
-        for t in 0..n {
-            b[c * n + t] *= inv;
+        for t in 0..nrhs {
+            b[c * nrhs + t] *= inv;
         }
         for r in 0..c {
             let f = a[r * n + c];
             if f == 0.0 {
                 continue;
             }
-            let (upper, lower) = b.split_at_mut(c * n);
-            for (x, y) in upper[r * n..r * n + n].iter_mut().zip(&lower[..n]) {
+            let (upper, lower) = b.split_at_mut(c * nrhs);
+            for (x, y) in upper[r * nrhs..r * nrhs + nrhs]
+                .iter_mut()
+                .zip(&lower[..nrhs])
+            {
                 *x -= f * y;
             }
         }
@@ -400,7 +405,7 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
         let mut n = f1;
         // N's eigenvalues are unchanged (equilibrate gives Dc^-1 N Dc).
         equilibrate(&mut b, &mut n, 16);
-        let (pmin, pmax) = lu_solve_square(&mut b, &mut n, 16);
+        let (pmin, pmax) = lu_solve(&mut b, &mut n, 16, 16);
         if !pivots_regular(pmin, pmax, 1e-12) {
             continue;
         }
@@ -641,14 +646,28 @@ fn newton_hopf(
     Ok(None)
 }
 
-/// Whether the state matrix has an eigenvalue with a (numerically) positive real part.
+/// The spectral abscissa of `A(v)` against its rounding threshold: `Greater` if some
+/// eigenvalue has a (numerically) positive real part, `Less` if every real part is below
+/// minus the threshold, `Equal` (neutral) in between.
 ///
 /// Real parts within `1e-13 max|A|` of zero (graded: [`noise_scale`]) are rounding noise
 /// and count as neutral.
-fn is_unstable(sm: &StateMatrices, v: f64) -> Result<bool> {
+fn stability_sign(sm: &StateMatrices, v: f64) -> Result<std::cmp::Ordering> {
     let a = sm.at(v);
     let ev = eigenvalues8(&a)?;
-    Ok(ev[0].re > 1e-13 * noise_scale(&a, &ev))
+    let threshold = 1e-13 * noise_scale(&a, &ev);
+    Ok(if ev[0].re > threshold {
+        std::cmp::Ordering::Greater
+    } else if ev[0].re < -threshold {
+        std::cmp::Ordering::Less
+    } else {
+        std::cmp::Ordering::Equal
+    })
+}
+
+/// Whether the state matrix has an eigenvalue with a (numerically) positive real part.
+fn is_unstable(sm: &StateMatrices, v: f64) -> Result<bool> {
+    Ok(stability_sign(sm, v)?.is_gt())
 }
 
 /// A real eigenvalue more than this factor above every other eigenvalue's modulus is a
@@ -750,12 +769,22 @@ impl<'a> Scan<'a> {
         is_unstable(self.sm, self.samples[k])
     }
 
-    /// Whether segment `k` is stable beyond the rounding threshold of [`is_unstable`]
-    /// (every real part below `-1e-13` times the noise scale), not merely neutral.
+    /// Whether segment `k` is stable beyond the rounding threshold of [`stability_sign`],
+    /// not merely neutral.
     fn segment_clearly_stable(&self, k: usize) -> Result<bool> {
-        let a = self.sm.at(self.samples[k]);
-        let ev = eigenvalues8(&a)?;
-        Ok(ev[0].re < -1e-13 * noise_scale(&a, &ev))
+        Ok(stability_sign(self.sm, self.samples[k])?.is_lt())
+    }
+
+    /// The sign change of the spectral abscissa between the samples either side of
+    /// candidate `i`, by Brent's method; `None` if it has the same sign at both.
+    fn abscissa_crossing(&self, i: usize) -> Result<Option<f64>> {
+        let (lo, hi) = (self.samples[i], self.samples[i + 1]);
+        let g = |v: f64| max_real_part(self.sm, v);
+        let (gl, gr) = (g(lo)?, g(hi)?);
+        if (gl <= 0.0) == (gr <= 0.0) {
+            return Ok(None);
+        }
+        brent(g, lo, hi, gl, gr, 0.0).map(Some)
     }
 
     /// Stability of segment `k + 1` given segment `k` and the polished boundary between
@@ -787,13 +816,7 @@ impl<'a> Scan<'a> {
         if before == after || explained {
             return Ok(speed);
         }
-        let (lo, hi) = (self.samples[i], self.samples[i + 1]);
-        let g = |v: f64| max_real_part(self.sm, v);
-        let (gl, gr) = (g(lo)?, g(hi)?);
-        if (gl <= 0.0) == (gr <= 0.0) {
-            return Ok(speed);
-        }
-        brent(g, lo, hi, gl, gr, 0.0)
+        Ok(self.abscissa_crossing(i)?.unwrap_or(speed))
     }
 
     /// Candidate `i` polished: its Hopf point if it is one, and the speed to use as a
@@ -807,12 +830,10 @@ impl<'a> Scan<'a> {
         if let Some(h) = polish_hopf(self.sm, self.candidates[i], lo, hi)? {
             return Ok((h.speed, Some(h)));
         }
-        let g = |v: f64| max_real_part(self.sm, v);
-        let (gl, gr) = (g(lo)?, g(hi)?);
-        if (gl <= 0.0) == (gr <= 0.0) {
-            return Ok((self.candidates[i], None));
-        }
-        Ok((brent(g, lo, hi, gl, gr, 0.0)?, None))
+        Ok((
+            self.abscissa_crossing(i)?.unwrap_or(self.candidates[i]),
+            None,
+        ))
     }
 }
 
@@ -1014,7 +1035,7 @@ mod tests {
     }
 
     #[test]
-    fn lu_solve_square_solves() {
+    fn lu_solve_solves() {
         let n = 5;
         let mut a: Vec<f64> = (0..n * n)
             .map(|k| ((k * 7 % 11) as f64) - 4.0 + if k % 6 == 0 { 9.0 } else { 0.0 })
@@ -1022,7 +1043,7 @@ mod tests {
         let a0 = a.clone();
         let mut b: Vec<f64> = (0..n * n).map(|k| (k % 3) as f64 + 0.5).collect();
         let b0 = b.clone();
-        let (pmin, pmax) = lu_solve_square(&mut a, &mut b, n);
+        let (pmin, pmax) = lu_solve(&mut a, &mut b, n, n);
         assert!(pmin > 0.0 && pmax >= pmin);
         for r in 0..n {
             for c in 0..n {
@@ -1030,9 +1051,17 @@ mod tests {
                 assert!((ax - b0[r * n + c]).abs() < 1e-12, "({r},{c})");
             }
         }
+        // One right-hand side (the fast polish's kernel step): the first column of B.
+        let mut a1 = a0.clone();
+        let mut x: Vec<f64> = (0..n).map(|r| b0[r * n]).collect();
+        assert!(lu_solve(&mut a1, &mut x, n, 1).0 > 0.0);
+        for r in 0..n {
+            let ax: f64 = (0..n).map(|t| a0[r * n + t] * x[t]).sum();
+            assert!((ax - b0[r * n]).abs() < 1e-12, "row {r}");
+        }
         let mut sing = vec![1.0, 2.0, 2.0, 4.0];
         let mut rhs = vec![1.0, 0.0, 0.0, 1.0];
-        assert_eq!(lu_solve_square(&mut sing, &mut rhs, 2).0, 0.0);
+        assert_eq!(lu_solve(&mut sing, &mut rhs, 2, 2).0, 0.0);
     }
 
     #[test]

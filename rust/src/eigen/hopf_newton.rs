@@ -35,7 +35,7 @@
 
 use num_complex::Complex64;
 
-use super::critical::{hopf_pencil_part, HopfPoint};
+use super::critical::{hopf_pencil_part, lu_solve, HopfPoint};
 use crate::model::{Mat4, StateMatrices};
 
 /// Newton steps allowed; from the pencil's start two to four are typical.
@@ -47,50 +47,6 @@ fn blocks(sm: &StateMatrices) -> (Mat4, Mat4, Mat4) {
     let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
     let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
     (k, c0, c1)
-}
-
-/// Solves `A x = b` in place (row-major `n x n` `A` destroyed, `b` overwritten by `x`) by
-/// Gaussian elimination with partial pivoting; `false` on a zero pivot.
-fn lu_solve_vector(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
-    for c in 0..n {
-        let (mut best, mut arg) = (0.0, c);
-        for r in c..n {
-            let v = a[r * n + c].abs();
-            if v > best {
-                best = v;
-                arg = r;
-            }
-        }
-        if best == 0.0 {
-            return false;
-        }
-        if arg != c {
-            for t in c..n {
-                a.swap(c * n + t, arg * n + t);
-            }
-            b.swap(c, arg);
-        }
-        let inv = 1.0 / a[c * n + c];
-        for r in c + 1..n {
-            let f = a[r * n + c] * inv;
-            if f == 0.0 {
-                continue;
-            }
-            let (upper, lower) = a.split_at_mut(r * n);
-            for (x, y) in lower[c + 1..n]
-                .iter_mut()
-                .zip(&upper[c * n + c + 1..c * n + n])
-            {
-                *x -= f * y;
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    for c in (0..n).rev() {
-        let s: f64 = (c + 1..n).map(|t| a[c * n + t] * b[t]).sum();
-        b[c] = (b[c] - s) / a[c * n + c];
-    }
-    true
 }
 
 /// `omega^2` of the Hopf mode at a root `u` of the 16 x 16 pencil, from the pencil's
@@ -106,7 +62,7 @@ pub(crate) fn pencil_omega_squared(sm: &StateMatrices, u: f64) -> Option<f64> {
     for (i, x) in z.iter_mut().enumerate() {
         *x = 1.0 + 0.1 * i as f64;
     }
-    if !lu_solve_vector(&mut a, &mut z, 16) || z.iter().any(|x| !x.is_finite()) {
+    if lu_solve(&mut a, &mut z, 16, 1).0 == 0.0 || z.iter().any(|x| !x.is_finite()) {
         return None;
     }
     let (mut r, mut s) = (Mat4::zeros(), Mat4::zeros());
