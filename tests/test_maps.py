@@ -782,7 +782,11 @@ def test_concurrent_maps_equal_serial_maps() -> None:
 
 def test_ctrl_c_stops_a_long_map_promptly(tmp_path: Path) -> None:
     """SIGINT during a map that would take minutes ends it within about a second."""
+    # The child restores Python's Ctrl-C handler: a shell that starts the suite in the
+    # background (no job control) leaves SIGINT ignored, and children inherit that.
     script = (
+        "import signal\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "import numpy as np, bogie_rs as br\n"
         "print('started', flush=True)\n"
         "x = np.geomspace(1e5, 1e7, 2000)\n"
