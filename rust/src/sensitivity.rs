@@ -139,10 +139,18 @@ impl fmt::Display for Undefined {
                 speed,
                 frequency,
                 other_frequency,
-            } => write!(
-                f,
-                "two modes cross together at V_cr = {speed} m/s ({frequency} Hz and {other_frequency} Hz): V_cr has a kink there and dV_cr/dp is undefined"
-            ),
+            } => {
+                // Either mode may be polished first: the message lists them in order.
+                let (low, high) = if frequency <= other_frequency {
+                    (frequency, other_frequency)
+                } else {
+                    (other_frequency, frequency)
+                };
+                write!(
+                    f,
+                    "two modes cross together at V_cr = {speed} m/s ({low} Hz and {high} Hz): V_cr has a kink there and dV_cr/dp is undefined"
+                )
+            }
             Undefined::Tangential {
                 speed,
                 relative_rate,

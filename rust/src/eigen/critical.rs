@@ -151,12 +151,26 @@ fn pivots_regular(min: f64, max: f64, rel: f64) -> bool {
     min.partial_cmp(&(rel * max)) == Some(std::cmp::Ordering::Greater)
 }
 
-/// The power of two nearest to `1 / m` (1 for a zero or non-finite `m`): an exact scale.
+/// The power of two nearest to `1 / m` on a log scale (1 for a zero or non-finite `m`): an
+/// exact scale, `2^-round(log2 m)`.
+///
+/// Read off the bits of `m` (exponent, plus one if the mantissa is at least sqrt(2)): the
+/// logarithm and the power cost more than the rest of the equilibration.
 fn inverse_power_of_two(m: f64) -> f64 {
-    if m > 0.0 && m.is_finite() {
-        (-m.log2().round()).exp2()
+    if !(m > 0.0 && m.is_finite()) {
+        return 1.0;
+    }
+    let bits = m.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        return (-m.log2().round()).exp2(); // subnormal
+    }
+    let mantissa = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let e = biased - 1023 + i32::from(mantissa >= std::f64::consts::SQRT_2);
+    if (-1022..=1023).contains(&-e) {
+        f64::from_bits(((1023 - e) as u64) << 52)
     } else {
-        1.0
+        f64::from(-e).exp2()
     }
 }
 
@@ -323,6 +337,23 @@ pub(crate) const ANTI: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1
 /// row-major `n x nrhs` right-hand side `B` (overwritten by X), Gaussian elimination with
 /// partial pivoting. Returns the smallest and largest pivot magnitudes (0 pivot: singular).
 pub(crate) fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64) {
+    // The sizes used get code with the sizes as constants (loops without run-time bounds);
+    // the arithmetic is the same.
+    match (n, nrhs) {
+        (16, 16) => lu_solve_g(a, b, 16, 16),
+        (10, 16) => lu_solve_g(a, b, 10, 16),
+        (6, 16) => lu_solve_g(a, b, 6, 16),
+        (16, 1) => lu_solve_g(a, b, 16, 1),
+        _ => lu_solve_g(a, b, n, nrhs),
+    }
+}
+
+#[inline(always)]
+fn lu_solve_g(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64) {
+    assert!(
+        a.len() >= n * n && b.len() >= n * nrhs,
+        "an n x n matrix, n x nrhs right side"
+    );
     let (mut pmin, mut pmax) = (f64::INFINITY, 0.0_f64);
     for c in 0..n {
         let (mut best, mut arg) = (-1.0, c);
@@ -389,20 +420,125 @@ pub(crate) fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (
     (pmin, pmax)
 }
 
-/// Real roots in `(0, v_max]` of the 16 x 16 pencil, or `None` if it cannot be used.
+/// Real roots in `(0, v_max]` of the 16 x 16 pencil, or `None` if it cannot be used:
+/// shift-free ([`shift_free_candidates`]) when that is accurate enough, else
+/// shift-and-invert ([`shifted_candidates`]).
+#[cfg(test)]
 fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>> {
+    Ok(reduced_candidates_resolved(sm, v_max)?.map(|(c, _)| c))
+}
+
+/// [`reduced_candidates`], and whether every root of the pencil (real or not) is known to
+/// lie at `|V| >= LOW_SPEED_FLOOR * v_max`: true when the shift-free form was used (its
+/// spread bound [`SHIFT_FREE_MAX_SPREAD`] bounds every `|u|` by `1e6 / v_max`).
+fn reduced_candidates_resolved(sm: &StateMatrices, v_max: f64) -> Result<Option<(Vec<f64>, bool)>> {
     let Some((f0, f1)) = reduced_hopf_pencil(sm) else {
         return Ok(None);
     };
+    if let Some(c) = shift_free_candidates(&f0, &f1, v_max)? {
+        return Ok(Some((c, true)));
+    }
+    Ok(shifted_candidates(&f0, &f1, v_max)?.map(|c| (c, false)))
+}
+
+/// The reference speed of the real-root test of [`push_candidate`] (the first shift).
+fn reference_speed(v_max: f64) -> f64 {
+    SHIFT_FRACTIONS[0] * v_max
+}
+
+/// Appends the root speed `v` if it is real (to within the splitting of a double root)
+/// and in `(0, v_max]`.
+///
+/// Simple real roots come out real; a double (tangential) root splits by ~sqrt(eps),
+/// into two real roots or into a complex pair, depending on rounding. So the test is
+/// relative to `v0` ([`reference_speed`]) or `|v|`, and a pair that passes it gives the two
+/// speeds `Re v -+ |Im v|` bracketing the double root, as two real roots would: the
+/// polish then examines both sides (a touch of the imaginary axis is found either way;
+/// found when the shift-free form turned the two real roots of
+/// `a_touch_is_a_zero_length_interval_in_both_functions` into a pair).
+fn push_candidate(v: Complex64, v0: f64, v_max: f64, out: &mut Vec<f64>) {
+    if v.im.abs() > 1e-6 * v0.max(v.re.abs()) {
+        return;
+    }
+    for speed in [v.re - v.im.abs(), v.re + v.im.abs()] {
+        if speed > 0.0 && speed <= v_max * (1.0 + 1e-9) {
+            out.push(speed.min(v_max));
+        }
+    }
+}
+
+/// Sorts the candidate speeds and merges those equal to rounding.
+fn sorted_candidates(mut out: Vec<f64>) -> Vec<f64> {
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+    out
+}
+
+/// Above this `max|N| v_max` (the balanced `N = -F1^-1 F0`, whose eigenvalues are the
+/// roots `u = 1/V`) the shift-free form is not used: its roots carry absolute errors of
+/// ~`eps max|N|`, i.e. relative errors up to `eps max|N| v_max` at `V = v_max` (2e-10
+/// here). Only sets with roots far below `v_max` (sub-millimetre-per-second speeds) or a
+/// badly graded pencil exceed it.
+const SHIFT_FREE_MAX_SPREAD: f64 = 1e6;
+
+/// The roots of the 16 x 16 pencil as the eigenvalues `u` of `N = -F1^-1 F0`, or `None`
+/// when `F1` is (numerically) singular or `N` too spread ([`SHIFT_FREE_MAX_SPREAD`]).
+///
+/// `F1` (the creep-damping part) is block diagonal, symmetric (10) and antisymmetric (6)
+/// unknowns apart ([`hopf_pencil_part`] with `with_k = false`), so `F1^-1 F0` costs a
+/// 10 x 10 and a 6 x 6 solve instead of the 16 x 16 one of the shifted form; and no shift
+/// has to be chosen, none can hit a root.
+fn shift_free_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result<Option<Vec<f64>>> {
+    let (mut a, mut n) = (*f1, *f0);
+    // The solution becomes Dc^-1 (F1^-1 F0) Dc: the same eigenvalues.
+    equilibrate(&mut a, &mut n, 16);
+    let mut sym = [0.0; 100];
+    let mut anti = [0.0; 36];
+    for r in 0..10 {
+        sym[r * 10..r * 10 + 10].copy_from_slice(&a[r * 16..r * 16 + 10]);
+    }
+    for r in 0..6 {
+        anti[r * 6..r * 6 + 6].copy_from_slice(&a[(10 + r) * 16 + 10..(10 + r) * 16 + 16]);
+    }
+    let (top, bottom) = n.split_at_mut(160);
+    let (smin, smax) = lu_solve(&mut sym, top, 10, 16);
+    let (amin, amax) = lu_solve(&mut anti, bottom, 6, 16);
+    if !pivots_regular(smin.min(amin), smax.max(amax), 1e-12) {
+        return Ok(None);
+    }
+    n.iter_mut().for_each(|x| *x = -*x);
+    if n.iter().any(|x| !x.is_finite()) {
+        return Ok(None);
+    }
+    crate::eigen::hqr::balance(&mut n, 16);
+    let spread = n.iter().fold(0.0_f64, |m, x| m.max(x.abs())) * v_max;
+    if spread.is_nan() || spread > SHIFT_FREE_MAX_SPREAD {
+        return Ok(None);
+    }
+    crate::eigen::hqr::hessenberg_elimination(&mut n, 16);
+    let us = crate::eigen::hqr::hessenberg_eigenvalues(&mut n, 16)?;
+    let v0 = reference_speed(v_max);
+    let mut out = Vec::new();
+    for u in us {
+        if u.norm() > 0.0 {
+            push_candidate(u.inv(), v0, v_max, &mut out);
+        }
+    }
+    Ok(Some(sorted_candidates(out)))
+}
+
+/// The roots of the 16 x 16 pencil by shift and invert, `N = (F0 + u0 F1)^-1 F1` at the
+/// first regular shift `u0 = 1 / (f v_max)` of [`SHIFT_FRACTIONS`]; `None` if none is.
+fn shifted_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result<Option<Vec<f64>>> {
     for frac in SHIFT_FRACTIONS {
         let v0 = frac * v_max;
         let u0 = 1.0 / v0;
         // N = (F0 + u0 F1)^-1 F1, row-major.
         let mut b = [0.0; 256];
-        for (x, (a0, a1)) in b.iter_mut().zip(f0.iter().zip(&f1)) {
+        for (x, (a0, a1)) in b.iter_mut().zip(f0.iter().zip(f1)) {
             *x = a0 + u0 * a1;
         }
-        let mut n = f1;
+        let mut n = *f1;
         // N's eigenvalues are unchanged (equilibrate gives Dc^-1 N Dc).
         equilibrate(&mut b, &mut n, 16);
         let (pmin, pmax) = lu_solve(&mut b, &mut n, 16, 16);
@@ -417,15 +553,9 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
             if den.norm() <= 1e-14 {
                 continue;
             }
-            let v = mu / den;
-            let real = v.im.abs() <= 1e-6 * v0.max(v.re.abs());
-            if real && v.re > 0.0 && v.re <= v_max * (1.0 + 1e-9) {
-                out.push(v.re.min(v_max));
-            }
+            push_candidate(mu / den, v0, v_max, &mut out);
         }
-        out.sort_by(f64::total_cmp);
-        out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
-        return Ok(Some(out));
+        return Ok(Some(sorted_candidates(out)));
     }
     Ok(None)
 }
@@ -437,15 +567,64 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
 /// A superset: neutral saddles, pairs off the axis and near-double (tangential) roots are
 /// included; [`stability_analysis`] sorts them out.
 pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
+    Ok(candidates_and_floor(sm, v_max)?.0)
+}
+
+/// [`hopf_candidates`], and whether the pencil is known to have no root at all (real or
+/// not) below `LOW_SPEED_FLOOR * v_max` ([`reduced_candidates_resolved`]).
+fn candidates_and_floor(sm: &StateMatrices, v_max: f64) -> Result<(Vec<f64>, bool)> {
     if sm.a1.iter().all(|&x| x == 0.0) {
         // No creep damping (mu_x = mu_y = 0): A does not depend on V, so stability cannot
         // change with speed (and the pencils, constant in V, are singular when K is).
-        return Ok(Vec::new());
+        return Ok((Vec::new(), false));
     }
-    match reduced_candidates(sm, v_max)? {
+    match reduced_candidates_resolved(sm, v_max)? {
         Some(c) => Ok(c),
-        None => bialternate_candidates(sm, v_max),
+        None => Ok((bialternate_candidates(sm, v_max)?, false)),
     }
+}
+
+/// Relative margin by which every eigenvalue of `C1` and of `C1^-1 K` must lie in the right
+/// half-plane for [`stable_at_low_speed`] to decide.
+const LOW_SPEED_MARGIN: f64 = 1e-6;
+
+/// Whether `A(V)` is stable for all small enough `V > 0`, decided from the limit `V -> 0`
+/// (`u = 1/V -> inf`) of `det(lambda^2 + lambda (C0 + u C1) + K) = 0`: four fast
+/// eigenvalues `lambda ~ -u c` (`c` the eigenvalues of `C1`) and four slow ones
+/// `lambda ~ -kappa / u` (`kappa` those of `C1^-1 K`). If every `c` and every `kappa` has a
+/// real part above [`LOW_SPEED_MARGIN`] times the largest modulus, all eight are in the
+/// left half-plane for large `u`. `false` means "not decided" (a real part near zero, e.g.
+/// `K` singular, or `C1` singular): the caller then samples.
+fn stable_at_low_speed(sm: &StateMatrices) -> bool {
+    let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
+    let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
+    let Some(c1_inv) = c1.try_inverse() else {
+        return false;
+    };
+    right_half_plane(&c1) && right_half_plane(&(c1_inv * k))
+}
+
+/// Whether every eigenvalue of `m` has a real part above [`LOW_SPEED_MARGIN`] times the
+/// largest modulus (false for a non-finite or zero matrix, or if the QR fails).
+fn right_half_plane(m: &Mat4) -> bool {
+    if (0..4).all(|i| (0..i).all(|j| m[(i, j)] == 0.0)) {
+        // Upper triangular (C1 of eqs 7-10 is): the eigenvalues are the diagonal.
+        let largest = (0..4).fold(0.0_f64, |r, i| r.max(m[(i, i)].abs()));
+        return largest.is_finite()
+            && largest > 0.0
+            && (0..4).all(|i| m[(i, i)] > LOW_SPEED_MARGIN * largest);
+    }
+    let mut a = [0.0; 16];
+    for i in 0..4 {
+        for j in 0..4 {
+            a[i * 4 + j] = m[(i, j)];
+        }
+    }
+    let Ok(ev) = crate::eigen::hqr::eigenvalues_in_place(&mut a, 4) else {
+        return false;
+    };
+    let largest = ev.iter().fold(0.0_f64, |r, z| r.max(z.norm()));
+    largest > 0.0 && ev.iter().all(|z| z.re > LOW_SPEED_MARGIN * largest)
 }
 
 /// [`hopf_candidates`] from the full 28 x 28 bialternate pencil.
@@ -484,15 +663,9 @@ pub fn bialternate_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>
                 continue; // an infinite root (V = inf): undamped suspension
             }
             let v = Complex64::new(v0, 0.0) * (Complex64::new(1.0, 0.0) - nu.inv());
-            // Simple real roots come out real; double (tangential) roots split by ~sqrt(eps).
-            let real = v.im.abs() <= 1e-6 * v0.max(v.re.abs());
-            if real && v.re > 0.0 && v.re <= v_max * (1.0 + 1e-9) {
-                out.push(v.re.min(v_max));
-            }
+            push_candidate(v, v0, v_max, &mut out);
         }
-        out.sort_by(f64::total_cmp);
-        out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
-        return Ok(out);
+        return Ok(sorted_candidates(out));
     }
     // Singular at every shift: a pair of eigenvalues sums to zero at every speed. Seen for
     // a zero eigenvalue whose Jordan chain persists at every speed (a triple zero when
@@ -739,6 +912,10 @@ struct Scan<'a> {
     v_max: f64,
     candidates: Vec<f64>,
     samples: Vec<f64>,
+    /// Segment 0 is known to be stable without sampling: stable as `V -> 0`
+    /// ([`stable_at_low_speed`]) and no root of the pencil below the floor, so none between
+    /// `V = 0` and the first candidate.
+    low_speed_stable: bool,
 }
 
 impl<'a> Scan<'a> {
@@ -747,8 +924,9 @@ impl<'a> Scan<'a> {
             return Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"));
         }
         let floor = LOW_SPEED_FLOOR * v_max;
-        let mut candidates = hopf_candidates(sm, v_max)?;
+        let (mut candidates, none_below_floor) = candidates_and_floor(sm, v_max)?;
         candidates.retain(|&v| v >= floor && v < v_max);
+        let low_speed_stable = none_below_floor && stable_at_low_speed(sm);
         let n = candidates.len();
         let samples = (0..=n)
             .map(|k| {
@@ -762,16 +940,23 @@ impl<'a> Scan<'a> {
             v_max,
             candidates,
             samples,
+            low_speed_stable,
         })
     }
 
     fn segment_unstable(&self, k: usize) -> Result<bool> {
+        if k == 0 && self.low_speed_stable {
+            return Ok(false);
+        }
         is_unstable(self.sm, self.samples[k])
     }
 
     /// Whether segment `k` is stable beyond the rounding threshold of [`stability_sign`],
     /// not merely neutral.
     fn segment_clearly_stable(&self, k: usize) -> Result<bool> {
+        if k == 0 && self.low_speed_stable {
+            return Ok(true);
+        }
         Ok(stability_sign(self.sm, self.samples[k])?.is_lt())
     }
 
@@ -1086,6 +1271,51 @@ mod tests {
     }
 
     #[test]
+    fn shift_free_and_shifted_pencils_give_the_same_candidates() {
+        let mut compared = 0;
+        for p in random_sets(97531, 300) {
+            let sm = simplified_state_matrices(&p);
+            let Some((f0, f1)) = reduced_hopf_pencil(&sm) else {
+                continue;
+            };
+            let (Some(free), Some(shifted)) = (
+                shift_free_candidates(&f0, &f1, 300.0).unwrap(),
+                shifted_candidates(&f0, &f1, 300.0).unwrap(),
+            ) else {
+                continue;
+            };
+            assert_eq!(free.len(), shifted.len(), "{free:?} vs {shifted:?}");
+            for (x, y) in free.iter().zip(&shifted) {
+                assert!((x - y).abs() <= 1e-8 * x, "{x} vs {y}");
+            }
+            compared += 1;
+        }
+        assert!(compared > 250, "{compared}");
+    }
+
+    #[test]
+    fn inverse_power_of_two_is_the_nearest_power() {
+        for m in [
+            1.0,
+            1.41,
+            1.42,
+            0.75,
+            3.0,
+            1e-300,
+            5e-324,
+            1e300,
+            f64::MAX,
+            123.456,
+        ] {
+            let want = (-m.log2().round()).exp2();
+            assert_eq!(inverse_power_of_two(m), want, "{m}");
+        }
+        for m in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(inverse_power_of_two(m), 1.0);
+        }
+    }
+
+    #[test]
     fn divergence_at_every_speed_starts_at_zero() {
         // k_y x 100 makes det K < 0: a real eigenvalue is positive at every speed.
         let p = BogieParams {
@@ -1281,27 +1511,54 @@ mod fast_polish {
         }
     }
 
-    /// NARROW_SET with k_s where its window closes (found by bisection on k_s): the pencil's
-    /// two roots of the window have merged into one candidate, polished as a destabilising
-    /// crossing, while the segment after it is clearly stable. Both functions must give the
-    /// same critical speed, and the stable speeds after the touch must not be reported as
-    /// unstable: a zero-length interval, then the crossing at about 145.31 m/s. (1e-9
-    /// relative lower in k_s the window is gone; higher, it is resolved as two crossings.)
+    /// NARROW_SET with k_s across the point where its window closes (0.7884518 above
+    /// 418646 N/m, found by bisection): within ~1e-12 relative of it, whether the window is
+    /// there is rounding (the pencil's two roots of the window merge). At every k_s both
+    /// functions must give bitwise the same critical speed: the window's start, or the
+    /// crossing at about 145.31 m/s once it has closed. A reported window is unstable
+    /// inside or of zero length (a touch: the pair reached the axis to rounding and the
+    /// segment after it is clearly stable), and the speeds after it are stable. (At the
+    /// value first found, the shifted pencil gave a touch; the shift-free one gives the
+    /// closed window there and a resolved one 1e-13 relative higher.)
     #[test]
-    fn a_touch_is_a_zero_length_interval_in_both_functions() {
-        let p = BogieParams {
-            k_s: 418646.788451762,
-            ..window_sets()[1]
-        };
-        let sm = simplified_state_matrices(&p);
-        let sa = stability_analysis(&sm, 300.0).unwrap();
-        let vcr = critical_speed(&sm, 300.0).unwrap();
-        assert_eq!(sa.critical_speed().to_bits(), vcr.to_bits(), "{sa:?}");
-        assert!((vcr - 94.4133).abs() < 1e-3, "{sa:?}");
-        assert_eq!(sa.intervals.len(), 2, "{sa:?}");
-        assert_eq!(sa.intervals[0], (vcr, vcr));
-        assert!((sa.intervals[1].0 - 145.313).abs() < 0.01, "{sa:?}");
-        assert!(max_real_part(&sm, 0.5 * (vcr + sa.intervals[1].0)).unwrap() < 0.0);
+    fn a_closing_window_is_resolved_the_same_by_both_functions() {
+        let (mut windows, mut closed) = (0, 0);
+        for i in 0..60 {
+            let p = BogieParams {
+                k_s: 418646.7884515 + i as f64 * 2e-8,
+                ..window_sets()[1]
+            };
+            let sm = simplified_state_matrices(&p);
+            let sa = stability_analysis(&sm, 300.0).unwrap();
+            let vcr = critical_speed(&sm, 300.0).unwrap();
+            assert_eq!(sa.critical_speed().to_bits(), vcr.to_bits(), "{sa:?}");
+            let last = *sa.intervals.last().unwrap();
+            assert!((last.0 - 145.313).abs() < 0.01 && last.1 == 300.0, "{sa:?}");
+            match sa.intervals.len() {
+                1 => closed += 1,
+                2 => {
+                    windows += 1;
+                    let (a, b) = sa.intervals[0];
+                    assert!(
+                        (a - 94.4133).abs() < 1e-3 && b < 94.42 && a == vcr,
+                        "{sa:?}"
+                    );
+                    if b > a {
+                        // Unstable, or neutral to rounding (-2.3e-13 1/s for a window
+                        // 7e-6 m/s wide, against max|A| ~ 1e3).
+                        let mid = 0.5 * (a + b);
+                        let inside = max_real_part(&sm, mid).unwrap();
+                        assert!(inside >= -1e-13 * sm.at(mid).amax(), "{inside} {sa:?}");
+                    }
+                    assert!(max_real_part(&sm, 0.5 * (b + last.0)).unwrap() < 0.0);
+                }
+                _ => panic!("{sa:?}"),
+            }
+        }
+        assert!(
+            windows > 0 && closed > 0,
+            "{windows} windows, {closed} closed"
+        );
     }
 
     #[test]

@@ -30,8 +30,8 @@ fn at(a: &[f64], n: usize, i: usize, j: usize) -> f64 {
     a[i * n + j]
 }
 
-/// The matrix order, either a compile-time constant (so that the common sizes 8, 16 and
-/// 28 get code specialised for them) or a run-time value.
+/// The matrix order, either a compile-time constant (so that the common sizes 4, 8, 16
+/// and 28 get code specialised for them) or a run-time value.
 trait Order: Copy {
     fn get(self) -> usize;
 }
@@ -58,6 +58,7 @@ impl Order for Dynamic {
 macro_rules! dispatch {
     ($n:expr, $f:ident ( $($arg:expr),* )) => {
         match $n {
+            4 => $f($($arg,)* Fixed::<4>),
             8 => $f($($arg,)* Fixed::<8>),
             16 => $f($($arg,)* Fixed::<16>),
             28 => $f($($arg,)* Fixed::<28>),
