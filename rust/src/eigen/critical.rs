@@ -9,7 +9,8 @@
 //! in `V`; its finite real eigenvalues contain every Hopf speed, with no speed grid.
 //!
 //! For the second-order structure of the bogie this pencil reduces exactly to a 16 x 16
-//! one ([`reduced_hopf_pencil`]), solved after a shift as one ordinary eigenproblem; the
+//! one ([`reduced_hopf_pencil`]), solved as one ordinary eigenproblem: shift-free through
+//! the block-diagonal creep part `F1` when that is accurate enough, else after a shift; the
 //! 28 x 28 form ([`bialternate_candidates`]: with `B = L(A(V0))` invertible and `nu` an
 //! eigenvalue of `B^-1 L0`, the roots are `V = V0 (1 - 1/nu)`) is the fallback when the
 //! stiffness matrix is singular. Candidates also include neutral saddles (`lambda, -lambda`
@@ -32,7 +33,9 @@
 //!
 //! Each Hopf speed comes out to rounding. Stability between consecutive candidates is
 //! constant; it is read from the spectral abscissa at one point of each segment, or follows
-//! from a transversal destabilising crossing out of a stable segment. The full analysis and
+//! from a transversal destabilising crossing out of a stable segment. The first segment is
+//! stable without sampling when the `V -> 0` limit decides it (`stable_at_low_speed`) and
+//! the pencil has no root below the low-speed floor. The full analysis and
 //! the first-crossing search run the same steps on the same candidates, so they agree
 //! bitwise.
 
@@ -430,7 +433,8 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
 
 /// [`reduced_candidates`], and whether every root of the pencil (real or not) is known to
 /// lie at `|V| >= LOW_SPEED_FLOOR * v_max`: true when the shift-free form was used (its
-/// spread bound [`SHIFT_FREE_MAX_SPREAD`] bounds every `|u|` by `1e6 / v_max`).
+/// spread bound [`SHIFT_FREE_MAX_SPREAD`] bounds every `|u|` by `1e6 / v_max`: the
+/// spectral radius is at most the largest row sum).
 fn reduced_candidates_resolved(sm: &StateMatrices, v_max: f64) -> Result<Option<(Vec<f64>, bool)>> {
     let Some((f0, f1)) = reduced_hopf_pencil(sm) else {
         return Ok(None);
@@ -474,11 +478,13 @@ fn sorted_candidates(mut out: Vec<f64>) -> Vec<f64> {
     out
 }
 
-/// Above this `max|N| v_max` (the balanced `N = -F1^-1 F0`, whose eigenvalues are the
-/// roots `u = 1/V`) the shift-free form is not used: its roots carry absolute errors of
-/// ~`eps max|N|`, i.e. relative errors up to `eps max|N| v_max` at `V = v_max` (2e-10
-/// here). Only sets with roots far below `v_max` (sub-millimetre-per-second speeds) or a
-/// badly graded pencil exceed it.
+/// Above this `||N||_inf v_max` (largest absolute row sum of the balanced
+/// `N = -F1^-1 F0`, whose eigenvalues are the roots `u = 1/V`) the shift-free form is not
+/// used: its roots carry absolute errors of ~`eps ||N||`, i.e. relative errors up to
+/// `eps ||N|| v_max` at `V = v_max` (2e-10 here). Below it, every root has
+/// `|u| <= ||N||_inf <= 1e6 / v_max`, i.e. `|V| >= LOW_SPEED_FLOOR * v_max`. Only sets with
+/// roots far below `v_max` (sub-millimetre-per-second speeds) or a badly graded pencil
+/// exceed it.
 const SHIFT_FREE_MAX_SPREAD: f64 = 1e6;
 
 /// The roots of the 16 x 16 pencil as the eigenvalues `u` of `N = -F1^-1 F0`, or `None`
@@ -511,7 +517,8 @@ fn shift_free_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result
         return Ok(None);
     }
     crate::eigen::hqr::balance(&mut n, 16);
-    let spread = n.iter().fold(0.0_f64, |m, x| m.max(x.abs())) * v_max;
+    let row_sum = |r: &[f64]| r.iter().map(|x| x.abs()).sum::<f64>();
+    let spread = n.chunks_exact(16).map(row_sum).fold(0.0_f64, f64::max) * v_max;
     if spread.is_nan() || spread > SHIFT_FREE_MAX_SPREAD {
         return Ok(None);
     }
@@ -1291,6 +1298,34 @@ mod tests {
             compared += 1;
         }
         assert!(compared > 250, "{compared}");
+    }
+
+    #[test]
+    fn the_low_speed_certificate_agrees_with_sampling() {
+        // The shift-free spread bound must keep every root above the floor.
+        assert!(SHIFT_FREE_MAX_SPREAD * LOW_SPEED_FLOOR <= 1.0);
+        let (mut certified, mut sets) = (0, 0);
+        for p in random_sets(8642, 300) {
+            let sm = simplified_state_matrices(&p);
+            for v_max in [80.0, 300.0] {
+                let scan = Scan::new(&sm, v_max).unwrap();
+                sets += 1;
+                if scan.low_speed_stable {
+                    certified += 1;
+                    assert!(stability_sign(&sm, scan.samples[0]).unwrap().is_lt(), "{p:?}");
+                }
+            }
+        }
+        assert!(certified > sets / 2, "{certified} of {sets}");
+        let sm = simplified_state_matrices(&BogieParams::default());
+        assert!(Scan::new(&sm, 300.0).unwrap().low_speed_stable);
+        // No conicity and no lateral stiffness: K is singular, the limit does not decide.
+        let p = BogieParams {
+            delta0: 0.0,
+            k_y: 0.0,
+            ..BogieParams::default()
+        };
+        assert!(!stable_at_low_speed(&simplified_state_matrices(&p)));
     }
 
     #[test]
