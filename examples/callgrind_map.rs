@@ -9,10 +9,11 @@
 //!
 //! builds the state matrices of an `n x n` (k_x, k_y) map of the default set over
 //! geomspace(1e5, 1e7) N/m (the map of benches/bench_maps.py, coarser) and, for `full`,
-//! computes `critical_speed` (v_max = 300 m/s) at every point, for `candidates` only
-//! `hopf_candidates`, for `none` nothing. (Instructions of `full` - those of `none`) / n^2
+//! computes `critical_speed` (v_max = 300 m/s) at every point, for `lockstep` the same in
+//! groups of four neighbours (`critical_speeds_lockstep`, the map path), for `candidates`
+//! only `hopf_candidates`, for `none` nothing. (Instructions of `full` - those of `none`) / n^2
 //! is the cost of one map point.
-use bogie_rs::eigen::critical::{critical_speed, hopf_candidates};
+use bogie_rs::eigen::critical::{critical_speed, critical_speeds_lockstep, hopf_candidates};
 use bogie_rs::model::simplified_state_matrices;
 use bogie_rs::params::BogieParams;
 
@@ -27,6 +28,28 @@ fn main() {
         .map(|i| 1e5 * 100f64.powf(i as f64 / (n.max(2) - 1) as f64))
         .collect();
     let mut sum = 0.0;
+    if mode == "lockstep" {
+        for &kx in &vals {
+            let row: Vec<_> = vals
+                .iter()
+                .map(|&ky| {
+                    std::hint::black_box(simplified_state_matrices(&BogieParams {
+                        k_x: kx,
+                        k_y: ky,
+                        ..base
+                    }))
+                })
+                .collect();
+            for group in row.chunks(4) {
+                let refs: Vec<_> = group.iter().collect();
+                for v in critical_speeds_lockstep(&refs, 300.0) {
+                    sum += v.unwrap().min(1e3);
+                }
+            }
+        }
+        println!("{n}x{n} {mode}: checksum {sum:.12e}");
+        return;
+    }
     for &kx in &vals {
         for &ky in &vals {
             let p = BogieParams {
@@ -39,7 +62,7 @@ fn main() {
                 "full" => sum += critical_speed(&sm, 300.0).unwrap().min(1e3),
                 "candidates" => sum += hopf_candidates(&sm, 300.0).unwrap().len() as f64,
                 "none" => {}
-                other => panic!("mode {other}: full, candidates or none"),
+                other => panic!("mode {other}: full, lockstep, candidates or none"),
             }
         }
     }

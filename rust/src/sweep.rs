@@ -9,7 +9,7 @@
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use crate::eigen::critical::critical_speed;
+use crate::eigen::critical::{critical_speed, critical_speeds_lockstep};
 use crate::eigen::eigenvalues8;
 use crate::error::{BogieError, Result};
 use crate::model::StateMatrices;
@@ -65,13 +65,35 @@ fn annotate(e: BogieError, p: &BogieParams) -> BogieError {
     }
 }
 
+/// Sets computed together by [`critical_speeds_lockstep`] (their 16 x 16 QR iterations in
+/// lockstep; each result bitwise that of [`critical_speed_of`]).
+const GROUP: usize = 4;
+
+/// [`critical_speed_of`] for up to [`GROUP`] sets at once, in order.
+fn critical_speeds_of_group(sets: &[BogieParams], v_max: f64, law: ContactLaw) -> Vec<Result<f64>> {
+    let matrices: Vec<Result<StateMatrices>> =
+        sets.iter().map(|p| state_matrices_for(p, law)).collect();
+    let built: Vec<&StateMatrices> = matrices.iter().filter_map(|m| m.as_ref().ok()).collect();
+    let mut speeds = critical_speeds_lockstep(&built, v_max).into_iter();
+    sets.iter()
+        .zip(&matrices)
+        .map(|(p, m)| match m {
+            Ok(_) => speeds
+                .next()
+                .expect("a speed per built set")
+                .map_err(|e| annotate(e, p)),
+            Err(e) => Err(e.clone()),
+        })
+        .collect()
+}
+
 /// Critical speeds of many parameter sets (validated first), in parallel, in input order.
 pub fn critical_speeds(sets: &[BogieParams], v_max: f64, law: ContactLaw) -> Result<Vec<f64>> {
     for p in sets {
         p.validate()?;
     }
-    sets.par_iter()
-        .map(|p| critical_speed_of(p, v_max, law))
+    sets.par_chunks(GROUP)
+        .flat_map_iter(|group| critical_speeds_of_group(group, v_max, law))
         .collect()
 }
 
@@ -148,9 +170,16 @@ impl ParamGrid {
                 &format!("within 0..{}", self.len()),
             ));
         }
-        (start..stop)
+        // Groups of consecutive points (neighbours in the last axis keep in lockstep).
+        (0..(stop - start).div_ceil(GROUP))
             .into_par_iter()
-            .map(|i| critical_speed_of(&self.point(i), v_max, law))
+            .flat_map_iter(|g| {
+                let first = start + g * GROUP;
+                let group: Vec<BogieParams> = (first..stop.min(first + GROUP))
+                    .map(|i| self.point(i))
+                    .collect();
+                critical_speeds_of_group(&group, v_max, law)
+            })
             .collect()
     }
 }

@@ -190,12 +190,20 @@ fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) {
         a[r * n..(r + 1) * n].iter_mut().for_each(|x| *x *= f);
         b[r * n..(r + 1) * n].iter_mut().for_each(|x| *x *= f);
     }
-    for c in 0..n {
-        let col_max = (0..n).fold(0.0_f64, |m, r| m.max(a[r * n + c].abs()));
-        let f = inverse_power_of_two(col_max);
-        for r in 0..n {
-            a[r * n + c] *= f;
-            b[r * n + c] *= f;
+    // Column maxima and scales row by row (contiguous), the same values as column by column.
+    assert!(n <= 32, "equilibrate: n <= 32");
+    let mut f = [0.0_f64; 32];
+    let f = &mut f[..n];
+    for row in a.chunks_exact(n) {
+        for (m, x) in f.iter_mut().zip(row) {
+            *m = m.max(x.abs());
+        }
+    }
+    f.iter_mut().for_each(|m| *m = inverse_power_of_two(*m));
+    for (ra, rb) in a.chunks_exact_mut(n).zip(b.chunks_exact_mut(n)) {
+        for ((x, y), s) in ra.iter_mut().zip(rb.iter_mut()).zip(f.iter()) {
+            *x *= s;
+            *y *= s;
         }
     }
 }
@@ -428,21 +436,83 @@ fn lu_solve_g(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64)
 /// shift-and-invert ([`shifted_candidates`]).
 #[cfg(test)]
 fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>> {
-    Ok(reduced_candidates_resolved(sm, v_max)?.map(|(c, _)| c))
-}
-
-/// [`reduced_candidates`], and whether every root of the pencil (real or not) is known to
-/// lie at `|V| >= LOW_SPEED_FLOOR * v_max`: true when the shift-free form was used (its
-/// spread bound [`SHIFT_FREE_MAX_SPREAD`] bounds every `|u|` by `1e6 / v_max`: the
-/// spectral radius is at most the largest row sum).
-fn reduced_candidates_resolved(sm: &StateMatrices, v_max: f64) -> Result<Option<(Vec<f64>, bool)>> {
     let Some((f0, f1)) = reduced_hopf_pencil(sm) else {
         return Ok(None);
     };
     if let Some(c) = shift_free_candidates(&f0, &f1, v_max)? {
-        return Ok(Some((c, true)));
+        return Ok(Some(c));
     }
-    Ok(shifted_candidates(&f0, &f1, v_max)?.map(|c| (c, false)))
+    shifted_candidates(&f0, &f1, v_max)
+}
+
+/// The candidates of one set as far as they can be taken without the 16 x 16 QR
+/// iteration: either finished, or the shift-free pencil's matrix, whose eigenvalues
+/// [`shift_free_roots`] turns into candidates. The Hessenberg reduction and the QR
+/// iteration are left out so that [`critical_speeds_lockstep`] can run several sets' in
+/// lockstep.
+enum Prepared {
+    /// Candidates and the floor flag of [`candidates_and_floor`] (or its error).
+    Done(Result<(Vec<f64>, bool)>),
+    /// The shift-free pencil's matrix `N` ([`shift_free_solve`], not yet balanced), and
+    /// the pencil itself for the shifted form if `N` is not accepted after balancing.
+    Pencil(Box<Pencil>),
+}
+
+/// The matrices of [`Prepared::Pencil`].
+struct Pencil {
+    n: [f64; 256],
+    f0: [f64; 256],
+    f1: [f64; 256],
+}
+
+impl Pencil {
+    /// The candidates once `N` is balanced, from its eigenvalues (`eigen` runs the
+    /// Hessenberg reduction and QR iteration on it) if it is accepted, else from the
+    /// shifted form.
+    fn finish(
+        &self,
+        sm: &StateMatrices,
+        v_max: f64,
+        eigen: impl FnOnce() -> Result<Vec<Complex64>>,
+    ) -> Result<(Vec<f64>, bool)> {
+        if shift_free_accepted(&self.n, v_max) {
+            shift_free_roots(eigen(), v_max)
+        } else {
+            shifted_or_full(sm, v_max, shifted_candidates(&self.f0, &self.f1, v_max))
+        }
+    }
+}
+
+/// The shifted form's candidates, else (no regular shift) the 28 x 28 pencil's.
+fn shifted_or_full(
+    sm: &StateMatrices,
+    v_max: f64,
+    shifted: Result<Option<Vec<f64>>>,
+) -> Result<(Vec<f64>, bool)> {
+    match shifted {
+        Ok(Some(c)) => Ok((c, false)),
+        Ok(None) => bialternate_candidates(sm, v_max).map(|c| (c, false)),
+        Err(e) => Err(e),
+    }
+}
+
+/// [`candidates_and_floor`] up to the QR iteration of the shift-free pencil ([`Prepared`]).
+fn prepare_candidates(sm: &StateMatrices, v_max: f64) -> Prepared {
+    if sm.a1.iter().all(|&x| x == 0.0) {
+        // No creep damping (mu_x = mu_y = 0): A does not depend on V, so stability cannot
+        // change with speed (and the pencils, constant in V, are singular when K is).
+        return Prepared::Done(Ok((Vec::new(), false)));
+    }
+    let reduced = match reduced_hopf_pencil(sm) {
+        None => Ok(None),
+        Some((f0, f1)) => {
+            if let Some(n) = shift_free_solve(&f0, &f1) {
+                return Prepared::Pencil(Box::new(Pencil { n: *n, f0, f1 }));
+            }
+            shifted_candidates(&f0, &f1, v_max)
+        }
+    };
+    Prepared::Done(shifted_or_full(sm, v_max, reduced))
 }
 
 /// The reference speed of the real-root test of [`push_candidate`] (the first shift).
@@ -494,7 +564,35 @@ const SHIFT_FREE_MAX_SPREAD: f64 = 1e6;
 /// unknowns apart ([`hopf_pencil_part`] with `with_k = false`), so `F1^-1 F0` costs a
 /// 10 x 10 and a 6 x 6 solve instead of the 16 x 16 one of the shifted form; and no shift
 /// has to be chosen, none can hit a root.
+#[cfg(test)]
 fn shift_free_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result<Option<Vec<f64>>> {
+    let Some(mut h) = shift_free_matrix(f0, f1, v_max) else {
+        return Ok(None);
+    };
+    let us = shift_free_eigenvalues(&mut h[..]);
+    Ok(Some(shift_free_roots(us, v_max)?.0))
+}
+
+/// The balanced `N = -F1^-1 F0` of [`shift_free_candidates`] (row-major), or `None` if
+/// the shift-free form is not used.
+#[cfg(test)]
+fn shift_free_matrix(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Option<Box<[f64; 256]>> {
+    let mut n = shift_free_solve(f0, f1)?;
+    crate::eigen::hqr::balance(&mut n[..], 16);
+    shift_free_accepted(&n, v_max).then_some(n)
+}
+
+/// Whether the balanced `N` is compact enough for the shift-free form
+/// ([`SHIFT_FREE_MAX_SPREAD`]).
+fn shift_free_accepted(n: &[f64; 256], v_max: f64) -> bool {
+    let row_sum = |r: &[f64]| r.iter().map(|x| x.abs()).sum::<f64>();
+    let spread = n.chunks_exact(16).map(row_sum).fold(0.0_f64, f64::max) * v_max;
+    !(spread.is_nan() || spread > SHIFT_FREE_MAX_SPREAD)
+}
+
+/// `N = -F1^-1 F0` (equilibrated, not yet balanced), or `None` if `F1` is (numerically)
+/// singular or `N` not finite.
+fn shift_free_solve(f0: &[f64; 256], f1: &[f64; 256]) -> Option<Box<[f64; 256]>> {
     let (mut a, mut n) = (*f1, *f0);
     // The solution becomes Dc^-1 (F1^-1 F0) Dc: the same eigenvalues.
     equilibrate(&mut a, &mut n, 16);
@@ -510,28 +608,33 @@ fn shift_free_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result
     let (smin, smax) = lu_solve(&mut sym, top, 10, 16);
     let (amin, amax) = lu_solve(&mut anti, bottom, 6, 16);
     if !pivots_regular(smin.min(amin), smax.max(amax), 1e-12) {
-        return Ok(None);
+        return None;
     }
     n.iter_mut().for_each(|x| *x = -*x);
     if n.iter().any(|x| !x.is_finite()) {
-        return Ok(None);
+        return None;
     }
-    crate::eigen::hqr::balance(&mut n, 16);
-    let row_sum = |r: &[f64]| r.iter().map(|x| x.abs()).sum::<f64>();
-    let spread = n.chunks_exact(16).map(row_sum).fold(0.0_f64, f64::max) * v_max;
-    if spread.is_nan() || spread > SHIFT_FREE_MAX_SPREAD {
-        return Ok(None);
-    }
-    crate::eigen::hqr::hessenberg_elimination(&mut n, 16);
-    let us = crate::eigen::hqr::hessenberg_eigenvalues(&mut n, 16)?;
+    Some(Box::new(n))
+}
+
+/// The eigenvalues `u` of [`shift_free_matrix`]'s matrix (consumed): Hessenberg form by
+/// elimination, then the QR iteration.
+fn shift_free_eigenvalues(n: &mut [f64]) -> Result<Vec<Complex64>> {
+    crate::eigen::hqr::hessenberg_elimination(n, 16);
+    crate::eigen::hqr::hessenberg_eigenvalues(n, 16)
+}
+
+/// The candidates from the eigenvalues `u` of [`shift_free_matrix`]'s matrix, and
+/// `true`: every root is above the low-speed floor ([`SHIFT_FREE_MAX_SPREAD`]).
+fn shift_free_roots(us: Result<Vec<Complex64>>, v_max: f64) -> Result<(Vec<f64>, bool)> {
     let v0 = reference_speed(v_max);
     let mut out = Vec::new();
-    for u in us {
+    for u in us? {
         if u.norm() > 0.0 {
             push_candidate(u.inv(), v0, v_max, &mut out);
         }
     }
-    Ok(Some(sorted_candidates(out)))
+    Ok((sorted_candidates(out), true))
 }
 
 /// The roots of the 16 x 16 pencil by shift and invert, `N = (F0 + u0 F1)^-1 F1` at the
@@ -578,16 +681,17 @@ pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
 }
 
 /// [`hopf_candidates`], and whether the pencil is known to have no root at all (real or
-/// not) below `LOW_SPEED_FLOOR * v_max` ([`reduced_candidates_resolved`]).
+/// not) below `LOW_SPEED_FLOOR * v_max` (true when the shift-free form was used: its
+/// spread bound [`SHIFT_FREE_MAX_SPREAD`] bounds every `|u|` by `1e6 / v_max`, the
+/// spectral radius being at most the largest row sum).
 fn candidates_and_floor(sm: &StateMatrices, v_max: f64) -> Result<(Vec<f64>, bool)> {
-    if sm.a1.iter().all(|&x| x == 0.0) {
-        // No creep damping (mu_x = mu_y = 0): A does not depend on V, so stability cannot
-        // change with speed (and the pencils, constant in V, are singular when K is).
-        return Ok((Vec::new(), false));
-    }
-    match reduced_candidates_resolved(sm, v_max)? {
-        Some(c) => Ok(c),
-        None => Ok((bialternate_candidates(sm, v_max)?, false)),
+    match prepare_candidates(sm, v_max) {
+        Prepared::Done(r) => r,
+        Prepared::Pencil(mut p) => {
+            crate::eigen::hqr::balance(&mut p.n, 16);
+            let mut n = p.n;
+            p.finish(sm, v_max, || shift_free_eigenvalues(&mut n))
+        }
     }
 }
 
@@ -927,11 +1031,17 @@ struct Scan<'a> {
 
 impl<'a> Scan<'a> {
     fn new(sm: &'a StateMatrices, v_max: f64) -> Result<Self> {
-        if !(v_max.is_finite() && v_max > 0.0) {
-            return Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"));
-        }
+        check_v_max(v_max)?;
+        Self::with_candidates(sm, v_max, candidates_and_floor(sm, v_max)?)
+    }
+
+    /// The scan from the candidates and floor flag of [`candidates_and_floor`].
+    fn with_candidates(
+        sm: &'a StateMatrices,
+        v_max: f64,
+        (mut candidates, none_below_floor): (Vec<f64>, bool),
+    ) -> Result<Self> {
         let floor = LOW_SPEED_FLOOR * v_max;
-        let (mut candidates, none_below_floor) = candidates_and_floor(sm, v_max)?;
         candidates.retain(|&v| v >= floor && v < v_max);
         let low_speed_stable = none_below_floor && stable_at_low_speed(sm);
         let n = candidates.len();
@@ -1088,7 +1198,98 @@ pub fn stability_analysis(sm: &StateMatrices, v_max: f64) -> Result<StabilityAna
 /// Bitwise equal to `stability_analysis(sm, v_max)?.critical_speed()`, but it stops at the
 /// first unstable segment and polishes only that boundary: the form used for maps.
 pub fn critical_speed(sm: &StateMatrices, v_max: f64) -> Result<f64> {
-    let scan = Scan::new(sm, v_max)?;
+    first_crossing(&Scan::new(sm, v_max)?)
+}
+
+/// `v_max` must be finite and positive (m/s).
+fn check_v_max(v_max: f64) -> Result<()> {
+    if v_max.is_finite() && v_max > 0.0 {
+        Ok(())
+    } else {
+        Err(BogieError::argument("v_max", v_max, "finite and > 0 (m/s)"))
+    }
+}
+
+/// [`critical_speed`] of up to four sets at once, in order: their 16 x 16 Hessenberg
+/// reductions and QR iterations run in lockstep
+/// ([`crate::eigen::hqr::eigenvalues_lockstep_elimination`]), the rest
+/// of the work set by set. Each result is bitwise that of [`critical_speed`] (the
+/// lockstep iteration does the same arithmetic on each matrix). The form used for maps,
+/// where neighbouring points keep in lockstep for about nine tenths of the iteration.
+pub fn critical_speeds_lockstep(sms: &[&StateMatrices], v_max: f64) -> Vec<Result<f64>> {
+    assert!(sms.len() <= 4, "at most four sets");
+    if let Err(e) = check_v_max(v_max) {
+        return sms.iter().map(|_| Err(e.clone())).collect();
+    }
+    let mut prepared: Vec<Prepared> = sms.iter().map(|sm| prepare_candidates(sm, v_max)).collect();
+    // Balance the shift-free matrices together, then reduce and iterate together those the
+    // shift-free form accepts; each step is bitwise its single-set counterpart.
+    let mut pencils: Vec<&mut Pencil> = prepared
+        .iter_mut()
+        .filter_map(|p| match p {
+            Prepared::Pencil(h) => Some(&mut **h),
+            Prepared::Done(_) => None,
+        })
+        .collect();
+    {
+        let mut ns: Vec<&mut [f64]> = pencils.iter_mut().map(|p| &mut p.n[..]).collect();
+        match ns.len() {
+            0 => {}
+            1 => crate::eigen::hqr::balance(ns[0], 16),
+            2 => balance_of::<2>(&mut ns),
+            3 => balance_of::<3>(&mut ns),
+            _ => balance_of::<4>(&mut ns),
+        }
+    }
+    let mut work: Vec<[f64; 256]> = pencils
+        .iter()
+        .filter(|p| shift_free_accepted(&p.n, v_max))
+        .map(|p| p.n)
+        .collect();
+    let cap = crate::eigen::hqr::max_iterations_per_eigenvalue(16);
+    let mut refs: Vec<&mut [f64]> = work.iter_mut().map(|n| &mut n[..]).collect();
+    let mut roots = match refs.len() {
+        0 => Vec::new(),
+        1 => vec![shift_free_eigenvalues(refs[0])],
+        2 => lockstep_of::<2>(&mut refs, cap),
+        3 => lockstep_of::<3>(&mut refs, cap),
+        _ => lockstep_of::<4>(&mut refs, cap),
+    }
+    .into_iter();
+    prepared
+        .into_iter()
+        .zip(sms)
+        .map(|(p, sm)| {
+            let candidates = match p {
+                Prepared::Done(r) => r?,
+                Prepared::Pencil(p) => p.finish(sm, v_max, || {
+                    roots.next().expect("the roots of an accepted pencil")
+                })?,
+            };
+            first_crossing(&Scan::with_candidates(sm, v_max, candidates)?)
+        })
+        .collect()
+}
+
+/// [`crate::eigen::hqr::balance_lockstep`] on `L` matrices.
+fn balance_of<const L: usize>(ns: &mut [&mut [f64]]) {
+    let mut it = ns.iter_mut();
+    let hs: [&mut [f64]; L] = std::array::from_fn(|_| &mut **it.next().expect("L matrices"));
+    crate::eigen::hqr::balance_lockstep(hs);
+}
+
+/// [`crate::eigen::hqr::eigenvalues_lockstep_elimination`] on `L` of the pencils.
+fn lockstep_of<const L: usize>(
+    pencils: &mut [&mut [f64]],
+    cap: usize,
+) -> Vec<Result<Vec<Complex64>>> {
+    let mut it = pencils.iter_mut();
+    let hs: [&mut [f64]; L] = std::array::from_fn(|_| &mut **it.next().expect("L pencils"));
+    crate::eigen::hqr::eigenvalues_lockstep_elimination(hs, cap).into()
+}
+
+/// The first-crossing search of [`critical_speed`] on a scan.
+fn first_crossing(scan: &Scan) -> Result<f64> {
     if scan.segment_unstable(0)? {
         return Ok(0.0);
     }
@@ -1301,9 +1502,49 @@ mod tests {
     }
 
     #[test]
+    fn lockstep_critical_speeds_are_bitwise_those_of_single_calls() {
+        let mut sets = random_sets(2024, 120);
+        // A creep-free set (no candidates), a set with K singular (28 x 28 pencil), the
+        // window sets and the default, among the random ones.
+        sets.insert(
+            3,
+            BogieParams {
+                mu_x: 0.0,
+                mu_y: 0.0,
+                ..BogieParams::default()
+            },
+        );
+        sets.insert(
+            9,
+            BogieParams {
+                k_y: 0.0,
+                delta0: 0.0,
+                ..BogieParams::default()
+            },
+        );
+        sets.extend(fast_polish::window_sets());
+        sets.push(BogieParams::default());
+        let sms: Vec<StateMatrices> = sets.iter().map(simplified_state_matrices).collect();
+        for v_max in [80.0, 300.0] {
+            for size in 1..=4 {
+                for group in sms.chunks(size) {
+                    let refs: Vec<&StateMatrices> = group.iter().collect();
+                    let together = critical_speeds_lockstep(&refs, v_max);
+                    for (sm, t) in group.iter().zip(together) {
+                        let alone = critical_speed(sm, v_max).map(f64::to_bits);
+                        assert_eq!(t.map(f64::to_bits).ok(), alone.ok());
+                    }
+                }
+            }
+        }
+        let one = [&sms[0]];
+        assert!(critical_speeds_lockstep(&one, f64::NAN)[0].is_err());
+    }
+
+    #[test]
     fn the_low_speed_certificate_agrees_with_sampling() {
         // The shift-free spread bound must keep every root above the floor.
-        assert!(SHIFT_FREE_MAX_SPREAD * LOW_SPEED_FLOOR <= 1.0);
+        const { assert!(SHIFT_FREE_MAX_SPREAD * LOW_SPEED_FLOOR <= 1.0) };
         let (mut certified, mut sets) = (0, 0);
         for p in random_sets(8642, 300) {
             let sm = simplified_state_matrices(&p);
@@ -1312,7 +1553,10 @@ mod tests {
                 sets += 1;
                 if scan.low_speed_stable {
                     certified += 1;
-                    assert!(stability_sign(&sm, scan.samples[0]).unwrap().is_lt(), "{p:?}");
+                    assert!(
+                        stability_sign(&sm, scan.samples[0]).unwrap().is_lt(),
+                        "{p:?}"
+                    );
                 }
             }
         }
@@ -1444,7 +1688,7 @@ mod fast_polish {
 
     /// The window set of tests/param_sets.py: unstable on about (85.87, 102.91) and
     /// (153.20, 300) m/s; and its narrow-window neighbour (about (94.271, 94.556) m/s).
-    fn window_sets() -> [BogieParams; 2] {
+    pub(super) fn window_sets() -> [BogieParams; 2] {
         let w = BogieParams {
             m_f: 6240.0,
             m_r: 975.0,

@@ -272,216 +272,820 @@ pub fn hessenberg_eigenvalues_capped(
     dispatch!(n, hqr_g(h, cap))
 }
 
+/// The state of the Francis double-shift QR iteration on one Hessenberg matrix.
+///
+/// Split into [`QrLane::plan`] (deflation, shifts), [`QrLane::setup_sweep`] (where the
+/// sweep starts, its first reflector) and [`QrLane::step`] (one bulge-chasing step), so
+/// that [`hessenberg_eigenvalues_lockstep`] can hand a matrix over to it at any of those
+/// points and the result stays bitwise that of a run from the start.
+struct QrLane<'a, O: Order> {
+    h: &'a mut [f64],
+    order: O,
+    cap: usize,
+    norm: f64,
+    shift_total: f64,
+    nn: isize,
+    its: usize,
+    out: Vec<Complex64>,
+    // The sweep under way (when `sweeping`): active block `l..=nu`, chase from row `m`,
+    // now at row `k`, first reflector column `(p, q, r)`.
+    sweeping: bool,
+    l: usize,
+    m: usize,
+    nu: usize,
+    k: usize,
+    p: f64,
+    q: f64,
+    r: f64,
+}
+
+/// What [`QrLane::plan`] found.
+enum Plan {
+    /// A sweep is set up.
+    Sweep,
+    /// Every eigenvalue has deflated.
+    Done,
+    /// The cap was hit.
+    Failed(BogieError),
+}
+
+/// The sum of `|h_ij|` over the Hessenberg pattern (`j >= i - 1`): the scale of the
+/// deflation test when two diagonal entries vanish.
 #[inline(always)]
-fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>> {
-    let n = order.get();
-    assert_eq!(h.len(), n * n, "a row-major n x n matrix");
-    let mut out = Vec::with_capacity(n);
-    if n == 0 {
-        return Ok(out);
-    }
-    let norm: f64 = (0..n)
+fn hessenberg_norm(h: &[f64], n: usize) -> f64 {
+    (0..n)
         .flat_map(|i| (i.saturating_sub(1)..n).map(move |j| (i, j)))
         .map(|(i, j)| at(h, n, i, j).abs())
-        .sum();
-    let idx = |i: usize, j: usize| i * n + j;
-    let mut shift_total = 0.0;
-    let mut nn = n as isize - 1;
-    while nn >= 0 {
-        let mut its = 0;
+        .sum()
+}
+
+/// The eigenvalues of the trailing 2 x 2 block `[[y, .], [., x]]` with `w` the product of
+/// its off-diagonal entries, plus `shift`: two real roots or a conjugate pair.
+#[inline(always)]
+fn block_roots(x: f64, y: f64, w: f64, shift: f64) -> [Complex64; 2] {
+    let p = 0.5 * (y - x);
+    let q = p * p + w;
+    let z = q.abs().sqrt();
+    let xs = x + shift;
+    if q >= 0.0 {
+        let z = p + z.copysign(p);
+        let r1 = xs + z;
+        let r2 = if z != 0.0 { xs - w / z } else { r1 };
+        [Complex64::new(r1, 0.0), Complex64::new(r2, 0.0)]
+    } else {
+        [Complex64::new(xs + p, z), Complex64::new(xs + p, -z)]
+    }
+}
+
+/// The Wilkinson-type exceptional shift of LAPACK's dlahqr, from the bottom (`bottom`)
+/// or the top of the active block: `(x, y, w)` for the double shift.
+#[inline(always)]
+fn exceptional_shift(h: &[f64], n: usize, l: usize, nu: usize, bottom: bool) -> (f64, f64, f64) {
+    let s = if bottom {
+        at(h, n, nu, nu - 1).abs() + at(h, n, nu - 1, nu - 2).abs()
+    } else {
+        at(h, n, l + 1, l).abs() + at(h, n, l + 2, l + 1).abs()
+    };
+    let x = 0.75 * s;
+    (x, x, -0.4375 * s * s)
+}
+
+/// Whether rows `m - 1 .. m + 2` make a small enough pair of subdiagonal entries to start
+/// the sweep at row `m` (the test of EISPACK's hqr, invariant under scaling `(p, q, r)`,
+/// so it runs on `p h[m+1, m]` and without divisions).
+#[inline(always)]
+fn sweep_can_start(h: &[f64], n: usize, m: usize, x: f64, y: f64, w: f64) -> bool {
+    let z = at(h, n, m, m);
+    let (rr, ss) = (x - z, y - z);
+    let sub = at(h, n, m + 1, m);
+    let p = (rr * ss - w) + at(h, n, m, m + 1) * sub;
+    let q = at(h, n, m + 1, m + 1) - z - rr - ss;
+    let r = at(h, n, m + 2, m + 1);
+    let u = at(h, n, m, m - 1).abs() * (q.abs() + r.abs()) * sub.abs();
+    let v = p.abs() * (at(h, n, m - 1, m - 1).abs() + z.abs() + at(h, n, m + 1, m + 1).abs());
+    u <= f64::EPSILON * v
+}
+
+/// The first column `(p, q, r)` of the double-shift polynomial at row `m`, normalised.
+#[inline(always)]
+fn first_column(h: &[f64], n: usize, m: usize, x: f64, y: f64, w: f64) -> (f64, f64, f64) {
+    let z = at(h, n, m, m);
+    let (rr, ss) = (x - z, y - z);
+    let p = (rr * ss - w) / at(h, n, m + 1, m) + at(h, n, m, m + 1);
+    let q = at(h, n, m + 1, m + 1) - z - rr - ss;
+    let r = at(h, n, m + 2, m + 1);
+    let s = p.abs() + q.abs() + r.abs();
+    (p / s, q / s, r / s)
+}
+
+/// Whether the subdiagonal entry `h[l, l-1]` is negligible (EISPACK's test).
+#[inline(always)]
+fn negligible(h: &[f64], n: usize, l: usize, norm: f64) -> bool {
+    let mut s = at(h, n, l - 1, l - 1).abs() + at(h, n, l, l).abs();
+    if s == 0.0 {
+        s = norm;
+    }
+    at(h, n, l, l - 1).abs() <= f64::EPSILON * s
+}
+
+impl<'a, O: Order> QrLane<'a, O> {
+    #[inline(always)]
+    fn new(h: &'a mut [f64], cap: usize, order: O) -> Self {
+        let n = order.get();
+        assert_eq!(h.len(), n * n, "a row-major n x n matrix");
+        let norm = hessenberg_norm(h, n);
+        QrLane {
+            h,
+            order,
+            cap,
+            norm,
+            shift_total: 0.0,
+            nn: n as isize - 1,
+            its: 0,
+            out: Vec::with_capacity(n),
+            sweeping: false,
+            l: 0,
+            m: 0,
+            nu: 0,
+            k: 0,
+            p: 0.0,
+            q: 0.0,
+            r: 0.0,
+        }
+    }
+
+    /// Deflates what has converged at the bottom of the active block, then sets up the
+    /// next double-shift sweep.
+    #[inline(always)]
+    fn plan(&mut self) -> Plan {
+        let n = self.order.get();
         loop {
-            let nu = nn as usize;
+            if self.nn < 0 {
+                return Plan::Done;
+            }
+            let nu = self.nn as usize;
+            let h = &mut *self.h;
             // Look for a single small subdiagonal element.
             let mut l = nu;
             while l >= 1 {
-                let mut s = h[idx(l - 1, l - 1)].abs() + h[idx(l, l)].abs();
-                if s == 0.0 {
-                    s = norm;
-                }
-                if h[idx(l, l - 1)].abs() <= f64::EPSILON * s {
-                    h[idx(l, l - 1)] = 0.0;
+                if negligible(h, n, l, self.norm) {
+                    h[l * n + l - 1] = 0.0;
                     break;
                 }
                 l -= 1;
             }
-            let x = h[idx(nu, nu)];
+            let x = at(h, n, nu, nu);
             if l == nu {
                 // One real root.
-                out.push(Complex64::new(x + shift_total, 0.0));
-                nn -= 1;
-                break;
+                self.out.push(Complex64::new(x + self.shift_total, 0.0));
+                self.nn -= 1;
+                self.its = 0;
+                continue;
             }
-            let y = h[idx(nu - 1, nu - 1)];
-            let w = h[idx(nu, nu - 1)] * h[idx(nu - 1, nu)];
+            let y = at(h, n, nu - 1, nu - 1);
+            let w = at(h, n, nu, nu - 1) * at(h, n, nu - 1, nu);
             if l == nu - 1 {
                 // A 2 x 2 block: two real roots or a conjugate pair.
-                let p = 0.5 * (y - x);
-                let q = p * p + w;
-                let z = q.abs().sqrt();
-                let xs = x + shift_total;
-                if q >= 0.0 {
-                    let z = p + z.copysign(p);
-                    let r1 = xs + z;
-                    let r2 = if z != 0.0 { xs - w / z } else { r1 };
-                    out.push(Complex64::new(r1, 0.0));
-                    out.push(Complex64::new(r2, 0.0));
-                } else {
-                    out.push(Complex64::new(xs + p, z));
-                    out.push(Complex64::new(xs + p, -z));
-                }
-                nn -= 2;
-                break;
+                self.out.extend(block_roots(x, y, w, self.shift_total));
+                self.nn -= 2;
+                self.its = 0;
+                continue;
             }
-            if its == cap {
-                return Err(BogieError::NoConvergence {
+            if self.its == self.cap {
+                return Plan::Failed(BogieError::NoConvergence {
                     what: format!(
                         "the QR iteration for eigenvalue {} of a {n}x{n} matrix",
                         n - nu
                     ),
-                    max_iterations: cap,
+                    max_iterations: self.cap,
                 });
             }
             let (mut x, mut y, mut w) = (x, y, w);
-            if its > 0 && its % 10 == 0 {
+            if self.its > 0 && self.its % 10 == 0 {
                 // Exceptional shift: breaks the cycles that plain Francis steps can enter
-                // (Wilkinson's ad hoc shift, built from the bottom of the active block, and
-                // every other time from its top, as in LAPACK's dlahqr).
-                shift_total += x;
+                // (built from the bottom of the active block, and every other time from
+                // its top, as in LAPACK's dlahqr).
+                self.shift_total += x;
                 for i in 0..=nu {
-                    h[idx(i, i)] -= x;
+                    h[i * n + i] -= x;
                 }
-                let s = if (its / 10) % 2 == 1 {
-                    h[idx(nu, nu - 1)].abs() + h[idx(nu - 1, nu - 2)].abs()
-                } else {
-                    h[idx(l + 1, l)].abs() + h[idx(l + 2, l + 1)].abs()
-                };
-                x = 0.75 * s;
-                y = x;
-                w = -0.4375 * s * s;
+                (x, y, w) = exceptional_shift(h, n, l, nu, (self.its / 10) % 2 == 1);
             }
-            its += 1;
-            // Look for two consecutive small subdiagonal elements (the test is invariant
-            // under scaling (p, q, r), so it runs on p h[m+1, m] and without divisions),
-            // then form the first column of the double shift at that row.
-            let mut m = nu - 2;
-            while m > l {
-                let z = h[idx(m, m)];
-                let (rr, ss) = (x - z, y - z);
-                let sub = h[idx(m + 1, m)];
-                let p = (rr * ss - w) + h[idx(m, m + 1)] * sub;
-                let q = h[idx(m + 1, m + 1)] - z - rr - ss;
-                let r = h[idx(m + 2, m + 1)];
-                let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs()) * sub.abs();
-                let v =
-                    p.abs() * (h[idx(m - 1, m - 1)].abs() + z.abs() + h[idx(m + 1, m + 1)].abs());
-                if u <= f64::EPSILON * v {
-                    break;
-                }
-                m -= 1;
-            }
-            let (mut p, mut q, mut r) = {
-                let z = h[idx(m, m)];
-                let (rr, ss) = (x - z, y - z);
-                let p = (rr * ss - w) / h[idx(m + 1, m)] + h[idx(m, m + 1)];
-                let q = h[idx(m + 1, m + 1)] - z - rr - ss;
-                let r = h[idx(m + 2, m + 1)];
-                let s = p.abs() + q.abs() + r.abs();
-                (p / s, q / s, r / s)
-            };
-            for i in (m + 2)..=nu {
-                h[idx(i, i - 2)] = 0.0;
-                if i != m + 2 {
-                    h[idx(i, i - 3)] = 0.0;
-                }
-            }
-            // The double QR step on rows l..=nu and columns m..=nu.
-            let mut k = m;
-            while k < nu {
-                let mut xk = 0.0;
-                if k != m {
-                    p = h[idx(k, k - 1)];
-                    q = h[idx(k + 1, k - 1)];
-                    r = if k != nu - 1 {
-                        h[idx(k + 2, k - 1)]
-                    } else {
-                        0.0
-                    };
-                    xk = p.abs() + q.abs() + r.abs();
-                    if xk != 0.0 {
-                        p /= xk;
-                        q /= xk;
-                        r /= xk;
-                    }
-                }
-                let s = (p * p + q * q + r * r).sqrt().copysign(p);
-                if s != 0.0 {
-                    if k == m {
-                        if l != m {
-                            h[idx(k, k - 1)] = -h[idx(k, k - 1)];
-                        }
-                    } else {
-                        h[idx(k, k - 1)] = -s * xk;
-                    }
-                    p += s;
-                    // (p, q, r) has |p| + |q| + |r| = 1 here, so s and p + s are of order 1
-                    // and their reciprocals are safe (two divisions instead of five).
-                    let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
-                    let xx = p * inv_s;
-                    let yy = q * inv_s;
-                    let zz = r * inv_s;
-                    q *= inv_p;
-                    r *= inv_p;
-                    // Row modification (rows k, k+1, k+2 over columns k..=nu, as slices so
-                    // that the loop runs without index checks).
-                    let (upper, lower) = h.split_at_mut((k + 1) * n);
-                    let row0 = &mut upper[k * n + k..k * n + nu + 1];
-                    let (middle, rest) = lower.split_at_mut(n);
-                    let row1 = &mut middle[k..=nu];
-                    if k != nu - 1 {
-                        let row2 = &mut rest[k..=nu];
-                        for ((a0, a1), a2) in
-                            row0.iter_mut().zip(row1.iter_mut()).zip(row2.iter_mut())
-                        {
-                            let pp = *a0 + q * *a1 + r * *a2;
-                            *a2 -= pp * zz;
-                            *a1 -= pp * yy;
-                            *a0 -= pp * xx;
-                        }
-                    } else {
-                        for (a0, a1) in row0.iter_mut().zip(row1.iter_mut()) {
-                            let pp = *a0 + q * *a1;
-                            *a1 -= pp * yy;
-                            *a0 -= pp * xx;
-                        }
-                    }
-                    // Column modification.
-                    let imax = if nu < k + 3 { nu } else { k + 3 };
-                    let rows = h[l * n..(imax + 1) * n].chunks_exact_mut(n);
-                    if k != nu - 1 {
-                        for row in rows {
-                            let t = &mut row[k..k + 3];
-                            let pp = xx * t[0] + yy * t[1] + zz * t[2];
-                            t[2] -= pp * r;
-                            t[1] -= pp * q;
-                            t[0] -= pp;
-                        }
-                    } else {
-                        for row in rows {
-                            let t = &mut row[k..k + 2];
-                            let pp = xx * t[0] + yy * t[1];
-                            t[1] -= pp * q;
-                            t[0] -= pp;
-                        }
-                    }
-                }
-                k += 1;
-            }
-            if (nn as usize) < l + 1 {
+            self.its += 1;
+            self.setup_sweep(l, x, y, w);
+            return Plan::Sweep;
+        }
+    }
+
+    /// Finds the row `m` where the sweep on the active block `l..=nu` starts (two
+    /// consecutive small subdiagonal elements), forms its first reflector column and
+    /// clears the entries the bulge will fill.
+    #[inline(always)]
+    fn setup_sweep(&mut self, l: usize, x: f64, y: f64, w: f64) {
+        let n = self.order.get();
+        let nu = self.nn as usize;
+        let h = &mut *self.h;
+        let mut m = nu - 2;
+        while m > l {
+            if sweep_can_start(h, n, m, x, y, w) {
                 break;
+            }
+            m -= 1;
+        }
+        (self.p, self.q, self.r) = first_column(h, n, m, x, y, w);
+        for i in (m + 2)..=nu {
+            h[i * n + i - 2] = 0.0;
+            if i != m + 2 {
+                h[i * n + i - 3] = 0.0;
+            }
+        }
+        (self.l, self.m, self.nu, self.k) = (l, m, nu, m);
+        self.sweeping = true;
+    }
+
+    /// One step of the double QR sweep on rows `l..=nu`, columns `m..=nu`: the reflector
+    /// at row `k` and its application.
+    #[inline(always)]
+    fn step(&mut self) {
+        let n = self.order.get();
+        let h = &mut *self.h;
+        let (l, m, nu, k) = (self.l, self.m, self.nu, self.k);
+        let (mut p, mut q, mut r) = (self.p, self.q, self.r);
+        let mut xk = 0.0;
+        if k != m {
+            p = at(h, n, k, k - 1);
+            q = at(h, n, k + 1, k - 1);
+            r = if k != nu - 1 {
+                at(h, n, k + 2, k - 1)
+            } else {
+                0.0
+            };
+            xk = p.abs() + q.abs() + r.abs();
+            if xk != 0.0 {
+                p /= xk;
+                q /= xk;
+                r /= xk;
+            }
+        }
+        let s = (p * p + q * q + r * r).sqrt().copysign(p);
+        if s != 0.0 {
+            if k == m {
+                if l != m {
+                    h[k * n + k - 1] = -h[k * n + k - 1];
+                }
+            } else {
+                h[k * n + k - 1] = -s * xk;
+            }
+            p += s;
+            // (p, q, r) has |p| + |q| + |r| = 1 here, so s and p + s are of order 1
+            // and their reciprocals are safe (two divisions instead of five).
+            let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
+            let xx = p * inv_s;
+            let yy = q * inv_s;
+            let zz = r * inv_s;
+            q *= inv_p;
+            r *= inv_p;
+            // Row modification (rows k, k+1, k+2 over columns k..=nu, as slices so that
+            // the loop runs without index checks).
+            let (upper, lower) = h.split_at_mut((k + 1) * n);
+            let row0 = &mut upper[k * n + k..k * n + nu + 1];
+            let (middle, rest) = lower.split_at_mut(n);
+            let row1 = &mut middle[k..=nu];
+            if k != nu - 1 {
+                let row2 = &mut rest[k..=nu];
+                for ((a0, a1), a2) in row0.iter_mut().zip(row1.iter_mut()).zip(row2.iter_mut()) {
+                    let pp = *a0 + q * *a1 + r * *a2;
+                    *a2 -= pp * zz;
+                    *a1 -= pp * yy;
+                    *a0 -= pp * xx;
+                }
+            } else {
+                for (a0, a1) in row0.iter_mut().zip(row1.iter_mut()) {
+                    let pp = *a0 + q * *a1;
+                    *a1 -= pp * yy;
+                    *a0 -= pp * xx;
+                }
+            }
+            // Column modification.
+            let imax = if nu < k + 3 { nu } else { k + 3 };
+            let rows = h[l * n..(imax + 1) * n].chunks_exact_mut(n);
+            if k != nu - 1 {
+                for row in rows {
+                    let t = &mut row[k..k + 3];
+                    let pp = xx * t[0] + yy * t[1] + zz * t[2];
+                    t[2] -= pp * r;
+                    t[1] -= pp * q;
+                    t[0] -= pp;
+                }
+            } else {
+                for row in rows {
+                    let t = &mut row[k..k + 2];
+                    let pp = xx * t[0] + yy * t[1];
+                    t[1] -= pp * q;
+                    t[0] -= pp;
+                }
+            }
+        }
+        self.k = k + 1;
+        self.sweeping = self.k < nu;
+    }
+
+    /// Runs the iteration from wherever it stands to the end.
+    #[inline(always)]
+    fn finish(mut self) -> Result<Vec<Complex64>> {
+        loop {
+            while self.sweeping {
+                self.step();
+            }
+            match self.plan() {
+                Plan::Done => return Ok(self.out),
+                Plan::Failed(e) => return Err(e),
+                Plan::Sweep => {}
             }
         }
     }
-    Ok(out)
+}
+
+#[inline(always)]
+fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>> {
+    QrLane::new(h, cap, order).finish()
+}
+
+/// Order of the matrices [`hessenberg_eigenvalues_lockstep`] takes: the Hopf pencil's.
+const LOCKSTEP_N: usize = 16;
+
+/// Where [`hessenberg_eigenvalues_lockstep`] hands its matrices over to [`QrLane`]s.
+enum Handoff {
+    /// At the start of a plan (nothing of it done yet).
+    Plan,
+    /// After the shifts of a sweep on the active block from row `l`: each lane's `(x, y, w)`.
+    Setup(usize, [(f64, f64, f64); 4]),
+    /// Before step `k` of the sweep `(l, m)`, with each lane's first column `(p, q, r)`.
+    Step(usize, usize, usize, [(f64, f64, f64); 4]),
+}
+
+/// [`balance`] on `L <= 4` matrices of order 16 at once, their sums and scalings side by
+/// side: each result is bitwise that of `balance` on the matrix alone. A matrix that has
+/// converged goes on through the sweeps the others still need, unchanged: a sweep that
+/// changed nothing changes nothing when repeated, and a scale of 1 is exact.
+pub fn balance_lockstep<const L: usize>(hs: [&mut [f64]; L]) {
+    const N: usize = LOCKSTEP_N;
+    let mut g = interleave(&hs);
+    let idx = |i: usize, j: usize| i * N + j;
+    for _ in 0..MAX_BALANCE_SWEEPS {
+        let mut converged = [true; L];
+        for i in 0..N {
+            let (mut c, mut r) = ([0.0_f64; L], [0.0_f64; L]);
+            for k in 0..N {
+                if k != i {
+                    let (col, row) = (g[idx(k, i)], g[idx(i, k)]);
+                    for j in 0..L {
+                        c[j] += col[j].abs();
+                        r[j] += row[j].abs();
+                    }
+                }
+            }
+            let mut f = [1.0_f64; L];
+            let mut any = false;
+            for j in 0..L {
+                let (mut c, mut r) = (c[j], r[j]);
+                if c == 0.0 || r == 0.0 {
+                    continue;
+                }
+                let s = c + r;
+                let mut fj = 1.0;
+                while c < r / 2.0 && fj < 1e300 {
+                    c *= 2.0;
+                    r /= 2.0;
+                    fj *= 2.0;
+                }
+                while c >= r * 2.0 && fj > 1e-300 {
+                    c /= 2.0;
+                    r *= 2.0;
+                    fj /= 2.0;
+                }
+                if c + r < 0.95 * s {
+                    converged[j] = false;
+                    f[j] = fj;
+                    any = true;
+                }
+            }
+            if any {
+                for k in 0..N {
+                    for j in 0..L {
+                        g[idx(k, i)][j] *= f[j];
+                        g[idx(i, k)][j] /= f[j];
+                    }
+                }
+            }
+        }
+        if converged.iter().all(|&c| c) {
+            break;
+        }
+    }
+    for (j, h) in hs.into_iter().enumerate() {
+        for (x, e) in h.iter_mut().zip(g.iter()) {
+            *x = e[j];
+        }
+    }
+}
+
+/// [`hessenberg_eigenvalues_capped`] on `L <= 4` upper Hessenberg matrices of order 16 at
+/// once, in lockstep: stored entry by entry side by side, so that every instruction of a
+/// QR sweep (the index arithmetic, the loop control, the loads and stores of a whole
+/// group) serves all of them, and the arithmetic runs on short vectors.
+///
+/// Lockstep holds while every matrix takes the same decisions (where the active block
+/// ends, where the sweep starts); neighbouring points of a map do for about nine tenths
+/// of the work. At the first difference the matrices go their own ways, each from exactly
+/// where it stood ([`QrLane`]). Each matrix sees the same floating-point operations in
+/// the same order as in a run of its own, so each result is bitwise that of
+/// [`hessenberg_eigenvalues_capped`] (tests).
+pub fn hessenberg_eigenvalues_lockstep<const L: usize>(
+    hs: [&mut [f64]; L],
+    cap: usize,
+) -> [Result<Vec<Complex64>>; L] {
+    let mut g = interleave(&hs);
+    lockstep(&mut g, hs, cap, None)
+}
+
+/// [`hessenberg_eigenvalues_lockstep`] of general 16 x 16 matrices: reduced to Hessenberg
+/// form by elimination in lockstep too ([`hessenberg_elimination`]'s arithmetic on each).
+/// Each result is bitwise that of `hessenberg_elimination` then
+/// [`hessenberg_eigenvalues_capped`] on the matrix alone.
+pub fn eigenvalues_lockstep_elimination<const L: usize>(
+    hs: [&mut [f64]; L],
+    cap: usize,
+) -> [Result<Vec<Complex64>>; L] {
+    let mut g = interleave(&hs);
+    elmhes_lockstep(&mut g);
+    lockstep(&mut g, hs, cap, None)
+}
+
+/// The matrices entry by entry side by side.
+fn interleave<const L: usize>(hs: &[&mut [f64]; L]) -> [[f64; L]; LOCKSTEP_N * LOCKSTEP_N] {
+    assert!(L <= 4, "at most four matrices");
+    let mut g = [[0.0_f64; L]; LOCKSTEP_N * LOCKSTEP_N];
+    for (j, h) in hs.iter().enumerate() {
+        assert_eq!(
+            h.len(),
+            LOCKSTEP_N * LOCKSTEP_N,
+            "row-major 16 x 16 matrices"
+        );
+        for (e, x) in g.iter_mut().zip(h.iter()) {
+            e[j] = *x;
+        }
+    }
+    g
+}
+
+/// [`hessenberg_elimination`] on interleaved matrices: the same operations on each; the
+/// pivots (row and column swaps) are each matrix's own, and steps a matrix skips (a zero
+/// pivot, a zero multiplier) leave its entries untouched.
+fn elmhes_lockstep<const L: usize>(g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) {
+    const N: usize = LOCKSTEP_N;
+    let idx = |i: usize, j: usize| i * N + j;
+    let mut y = [[0.0_f64; L]; N];
+    for m in 1..N - 1 {
+        let mut x = [0.0_f64; L];
+        let mut active = [false; L];
+        for j in 0..L {
+            let mut piv = m;
+            for r in m..N {
+                if g[idx(r, m - 1)][j].abs() > x[j].abs() {
+                    x[j] = g[idx(r, m - 1)][j];
+                    piv = r;
+                }
+            }
+            if piv != m {
+                for c in (m - 1)..N {
+                    let t = g[idx(piv, c)][j];
+                    g[idx(piv, c)][j] = g[idx(m, c)][j];
+                    g[idx(m, c)][j] = t;
+                }
+                for r in 0..N {
+                    let t = g[idx(r, piv)][j];
+                    g[idx(r, piv)][j] = g[idx(r, m)][j];
+                    g[idx(r, m)][j] = t;
+                }
+            }
+            active[j] = x[j] != 0.0;
+        }
+        // Rows below m: row i -= y_i row m, where y_i != 0.
+        let mut any = [false; L];
+        for i in (m + 1)..N {
+            let mut update = [false; L];
+            for j in 0..L {
+                if active[j] {
+                    let yi = g[idx(i, m - 1)][j] / x[j];
+                    y[i][j] = yi;
+                    g[idx(i, m - 1)][j] = 0.0;
+                    update[j] = yi != 0.0;
+                    any[j] |= update[j];
+                }
+            }
+            let yi = y[i];
+            for c in m..N {
+                let (s, t) = (g[idx(m, c)], g[idx(i, c)]);
+                let mut out = t;
+                for j in 0..L {
+                    let v = t[j] - yi[j] * s[j];
+                    out[j] = if update[j] { v } else { t[j] };
+                }
+                g[idx(i, c)] = out;
+            }
+        }
+        // Column m += sum_i y_i column i, row by row, where some y_i != 0.
+        for r in 0..N {
+            let mut dot = [-0.0_f64; L];
+            for i in (m + 1)..N {
+                let (a, w) = (g[idx(r, i)], y[i]);
+                for j in 0..L {
+                    dot[j] += a[j] * w[j];
+                }
+            }
+            let t = g[idx(r, m)];
+            let mut out = t;
+            for j in 0..L {
+                let v = t[j] + dot[j];
+                out[j] = if active[j] && any[j] { v } else { t[j] };
+            }
+            g[idx(r, m)] = out;
+        }
+    }
+}
+
+/// The lockstep QR iteration on the interleaved Hessenberg matrices `g`; `hs` receives each
+/// matrix where they part. `part_at = Some(i)` makes them part before the second step of
+/// sweep `i` (tests: that hand-over is otherwise rare, a reflector vanishing in some
+/// matrices only).
+fn lockstep<const L: usize>(
+    g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N],
+    hs: [&mut [f64]; L],
+    cap: usize,
+    part_at: Option<usize>,
+) -> [Result<Vec<Complex64>>; L] {
+    const N: usize = LOCKSTEP_N;
+    let order = Fixed::<N>;
+    let norm: [f64; L] = std::array::from_fn(|j| {
+        (0..N)
+            .flat_map(|i| (i.saturating_sub(1)..N).map(move |c| (i, c)))
+            .map(|(i, c)| g[i * N + c][j].abs())
+            .sum()
+    });
+    let mut shift_total = [0.0_f64; L];
+    let mut outs: [Vec<Complex64>; L] = std::array::from_fn(|_| Vec::with_capacity(N));
+    let mut nn = N as isize - 1;
+    let mut its = 0;
+    let mut sweeps = 0;
+    let idx = |i: usize, j: usize| i * N + j;
+    let handoff = 'lockstep: loop {
+        if nn < 0 {
+            let mut done = outs.into_iter();
+            return std::array::from_fn(|_| Ok(done.next().expect("L results")));
+        }
+        let nu = nn as usize;
+        // Deflation: the first negligible subdiagonal entry from the bottom, the same in
+        // every matrix.
+        let mut l = nu;
+        while l >= 1 {
+            let mut small = 0;
+            for j in 0..L {
+                let mut s = g[idx(l - 1, l - 1)][j].abs() + g[idx(l, l)][j].abs();
+                if s == 0.0 {
+                    s = norm[j];
+                }
+                small += usize::from(g[idx(l, l - 1)][j].abs() <= f64::EPSILON * s);
+            }
+            if small == L {
+                for j in 0..L {
+                    g[idx(l, l - 1)][j] = 0.0;
+                }
+                break;
+            }
+            if small > 0 {
+                break 'lockstep Handoff::Plan;
+            }
+            l -= 1;
+        }
+        let x: [f64; L] = std::array::from_fn(|j| g[idx(nu, nu)][j]);
+        if l == nu {
+            for j in 0..L {
+                outs[j].push(Complex64::new(x[j] + shift_total[j], 0.0));
+            }
+            nn -= 1;
+            its = 0;
+            continue;
+        }
+        let y: [f64; L] = std::array::from_fn(|j| g[idx(nu - 1, nu - 1)][j]);
+        let w: [f64; L] = std::array::from_fn(|j| g[idx(nu, nu - 1)][j] * g[idx(nu - 1, nu)][j]);
+        if l == nu - 1 {
+            for j in 0..L {
+                outs[j].extend(block_roots(x[j], y[j], w[j], shift_total[j]));
+            }
+            nn -= 2;
+            its = 0;
+            continue;
+        }
+        if its == cap {
+            break 'lockstep Handoff::Plan; // each lane reports the cap itself
+        }
+        let mut xyw = [(0.0, 0.0, 0.0); 4];
+        for j in 0..L {
+            xyw[j] = (x[j], y[j], w[j]);
+        }
+        if its > 0 && its % 10 == 0 {
+            let bottom = (its / 10) % 2 == 1;
+            for j in 0..L {
+                shift_total[j] += x[j];
+                for i in 0..=nu {
+                    g[idx(i, i)][j] -= x[j];
+                }
+            }
+            for (j, t) in xyw.iter_mut().enumerate().take(L) {
+                let s = if bottom {
+                    g[idx(nu, nu - 1)][j].abs() + g[idx(nu - 1, nu - 2)][j].abs()
+                } else {
+                    g[idx(l + 1, l)][j].abs() + g[idx(l + 2, l + 1)][j].abs()
+                };
+                let xs = 0.75 * s;
+                *t = (xs, xs, -0.4375 * s * s);
+            }
+        }
+        its += 1;
+        // Where the sweep starts: the same row in every matrix.
+        let mut m = nu - 2;
+        while m > l {
+            let mut start = 0;
+            for (j, &(x, y, w)) in xyw.iter().enumerate().take(L) {
+                let z = g[idx(m, m)][j];
+                let (rr, ss) = (x - z, y - z);
+                let sub = g[idx(m + 1, m)][j];
+                let p = (rr * ss - w) + g[idx(m, m + 1)][j] * sub;
+                let q = g[idx(m + 1, m + 1)][j] - z - rr - ss;
+                let r = g[idx(m + 2, m + 1)][j];
+                let u = g[idx(m, m - 1)][j].abs() * (q.abs() + r.abs()) * sub.abs();
+                let v = p.abs()
+                    * (g[idx(m - 1, m - 1)][j].abs() + z.abs() + g[idx(m + 1, m + 1)][j].abs());
+                start += usize::from(u <= f64::EPSILON * v);
+            }
+            if start == L {
+                break;
+            }
+            if start > 0 {
+                break 'lockstep Handoff::Setup(l, xyw);
+            }
+            m -= 1;
+        }
+        let mut pqr = [(0.0, 0.0, 0.0); 4];
+        for (j, &(x, y, w)) in xyw.iter().enumerate().take(L) {
+            let z = g[idx(m, m)][j];
+            let (rr, ss) = (x - z, y - z);
+            let p = (rr * ss - w) / g[idx(m + 1, m)][j] + g[idx(m, m + 1)][j];
+            let q = g[idx(m + 1, m + 1)][j] - z - rr - ss;
+            let r = g[idx(m + 2, m + 1)][j];
+            let s = p.abs() + q.abs() + r.abs();
+            pqr[j] = (p / s, q / s, r / s);
+        }
+        for i in (m + 2)..=nu {
+            g[idx(i, i - 2)] = [0.0; L];
+            if i != m + 2 {
+                g[idx(i, i - 3)] = [0.0; L];
+            }
+        }
+        // The sweep.
+        sweeps += 1;
+        for k in m..nu {
+            if k == m + 1 && part_at == Some(sweeps) {
+                break 'lockstep Handoff::Step(l, m, k, pqr);
+            }
+            let (mut p, mut q, mut r) = ([0.0; L], [0.0; L], [0.0; L]);
+            let mut xk = [0.0; L];
+            for j in 0..L {
+                if k == m {
+                    (p[j], q[j], r[j]) = pqr[j];
+                } else {
+                    p[j] = g[idx(k, k - 1)][j];
+                    q[j] = g[idx(k + 1, k - 1)][j];
+                    r[j] = if k != nu - 1 {
+                        g[idx(k + 2, k - 1)][j]
+                    } else {
+                        0.0
+                    };
+                    xk[j] = p[j].abs() + q[j].abs() + r[j].abs();
+                    if xk[j] != 0.0 {
+                        p[j] /= xk[j];
+                        q[j] /= xk[j];
+                        r[j] /= xk[j];
+                    }
+                }
+            }
+            let s: [f64; L] = std::array::from_fn(|j| {
+                (p[j] * p[j] + q[j] * q[j] + r[j] * r[j])
+                    .sqrt()
+                    .copysign(p[j])
+            });
+            let zero = s.iter().filter(|&&x| x == 0.0).count();
+            if zero == L {
+                continue; // no reflector in any matrix
+            }
+            if zero > 0 {
+                break 'lockstep Handoff::Step(l, m, k, pqr);
+            }
+            let (mut xx, mut yy, mut zz) = ([0.0; L], [0.0; L], [0.0; L]);
+            for j in 0..L {
+                if k == m {
+                    if l != m {
+                        g[idx(k, k - 1)][j] = -g[idx(k, k - 1)][j];
+                    }
+                } else {
+                    g[idx(k, k - 1)][j] = -s[j] * xk[j];
+                }
+                p[j] += s[j];
+                let (inv_s, inv_p) = (1.0 / s[j], 1.0 / p[j]);
+                xx[j] = p[j] * inv_s;
+                yy[j] = q[j] * inv_s;
+                zz[j] = r[j] * inv_s;
+                q[j] *= inv_p;
+                r[j] *= inv_p;
+            }
+            if k != nu - 1 {
+                for c in k..=nu {
+                    let (a0, a1, a2) = (g[idx(k, c)], g[idx(k + 1, c)], g[idx(k + 2, c)]);
+                    let (mut b0, mut b1, mut b2) = (a0, a1, a2);
+                    for j in 0..L {
+                        let pp = a0[j] + q[j] * a1[j] + r[j] * a2[j];
+                        b2[j] = a2[j] - pp * zz[j];
+                        b1[j] = a1[j] - pp * yy[j];
+                        b0[j] = a0[j] - pp * xx[j];
+                    }
+                    (g[idx(k, c)], g[idx(k + 1, c)], g[idx(k + 2, c)]) = (b0, b1, b2);
+                }
+            } else {
+                for c in k..=nu {
+                    let (a0, a1) = (g[idx(k, c)], g[idx(k + 1, c)]);
+                    let (mut b0, mut b1) = (a0, a1);
+                    for j in 0..L {
+                        let pp = a0[j] + q[j] * a1[j];
+                        b1[j] = a1[j] - pp * yy[j];
+                        b0[j] = a0[j] - pp * xx[j];
+                    }
+                    (g[idx(k, c)], g[idx(k + 1, c)]) = (b0, b1);
+                }
+            }
+            let imax = if nu < k + 3 { nu } else { k + 3 };
+            for i in l..=imax {
+                if k != nu - 1 {
+                    let (t0, t1, t2) = (g[idx(i, k)], g[idx(i, k + 1)], g[idx(i, k + 2)]);
+                    let (mut u0, mut u1, mut u2) = (t0, t1, t2);
+                    for j in 0..L {
+                        let pp = xx[j] * t0[j] + yy[j] * t1[j] + zz[j] * t2[j];
+                        u2[j] = t2[j] - pp * r[j];
+                        u1[j] = t1[j] - pp * q[j];
+                        u0[j] = t0[j] - pp;
+                    }
+                    (g[idx(i, k)], g[idx(i, k + 1)], g[idx(i, k + 2)]) = (u0, u1, u2);
+                } else {
+                    let (t0, t1) = (g[idx(i, k)], g[idx(i, k + 1)]);
+                    let (mut u0, mut u1) = (t0, t1);
+                    for j in 0..L {
+                        let pp = xx[j] * t0[j] + yy[j] * t1[j];
+                        u1[j] = t1[j] - pp * q[j];
+                        u0[j] = t0[j] - pp;
+                    }
+                    (g[idx(i, k)], g[idx(i, k + 1)]) = (u0, u1);
+                }
+            }
+        }
+    };
+    // The matrices part: each goes on alone from where it stood.
+    let mut outs = outs.into_iter();
+    let mut hs = hs.into_iter();
+    std::array::from_fn(|j| {
+        let h = hs.next().expect("L matrices");
+        for (x, e) in h.iter_mut().zip(g.iter()) {
+            *x = e[j];
+        }
+        let mut lane = QrLane::new(h, cap, order);
+        lane.norm = norm[j];
+        lane.shift_total = shift_total[j];
+        lane.nn = nn;
+        lane.its = its;
+        lane.out = outs.next().expect("L results");
+        match &handoff {
+            Handoff::Plan => {}
+            Handoff::Setup(l, xyw) => {
+                let (x, y, w) = xyw[j];
+                lane.setup_sweep(*l, x, y, w);
+            }
+            Handoff::Step(l, m, k, pqr) => {
+                (lane.p, lane.q, lane.r) = pqr[j];
+                (lane.l, lane.m, lane.nu, lane.k) = (*l, *m, nn as usize, *k);
+                lane.sweeping = true;
+            }
+        }
+        lane.finish()
+    })
 }
 
 /// All eigenvalues of a row-major `n x n` real matrix (unsorted); the input is consumed.
@@ -544,6 +1148,185 @@ mod tests {
         let mut h = cyclic(8);
         let ev = hessenberg_eigenvalues(&mut h, 8).unwrap();
         assert_eq!(ev.len(), 8);
+    }
+
+    /// `L` matrices through the lockstep routine against each alone, bitwise.
+    fn check_lockstep<const L: usize>(mats: [Vec<f64>; L], cap: usize) -> usize {
+        check_lockstep_parting(mats, cap, None)
+    }
+
+    fn check_lockstep_parting<const L: usize>(
+        mats: [Vec<f64>; L],
+        cap: usize,
+        part_at: Option<usize>,
+    ) -> usize {
+        let alone: Vec<Result<Vec<Complex64>>> = mats
+            .iter()
+            .map(|m| hessenberg_eigenvalues_capped(&mut m.clone(), 16, cap))
+            .collect();
+        let mut copies = mats.clone();
+        let refs: [&mut [f64]; L] = {
+            let mut it = copies.iter_mut();
+            std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
+        };
+        let mut g = interleave(&refs);
+        let together = lockstep(&mut g, refs, cap, part_at);
+        let mut failures = 0;
+        for (a, t) in alone.iter().zip(&together) {
+            match (a, t) {
+                (Ok(a), Ok(t)) => {
+                    assert_eq!(a.len(), t.len());
+                    for (x, y) in a.iter().zip(t) {
+                        assert_eq!(x.re.to_bits(), y.re.to_bits(), "{x} vs {y}");
+                        assert_eq!(x.im.to_bits(), y.im.to_bits(), "{x} vs {y}");
+                    }
+                }
+                (Err(a), Err(t)) => {
+                    assert_eq!(a.to_string(), t.to_string());
+                    failures += 1;
+                }
+                _ => panic!("{a:?} vs {t:?}"),
+            }
+        }
+        failures
+    }
+
+    fn random_hessenberg(next: &mut impl FnMut() -> f64) -> Vec<f64> {
+        let mut h: Vec<f64> = (0..256).map(|_| next()).collect();
+        hessenberg_elimination(&mut h, 16);
+        h
+    }
+
+    #[test]
+    fn lockstep_results_are_bitwise_those_of_single_runs() {
+        let mut state = 4242_u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let cap = max_iterations_per_eigenvalue(16);
+        for _ in 0..40 {
+            let a = random_hessenberg(&mut next);
+            // Identical matrices never part; independent ones part early; a small
+            // perturbation parts late (as neighbouring map points do).
+            let mut near = a.clone();
+            for x in near.iter_mut() {
+                *x *= 1.0 + 1e-3 * next();
+            }
+            check_lockstep([a.clone(), a.clone()], cap);
+            check_lockstep([a.clone(), random_hessenberg(&mut next)], cap);
+            check_lockstep([a.clone(), near.clone()], cap);
+            check_lockstep([a.clone()], cap);
+            check_lockstep([a.clone(), near.clone(), random_hessenberg(&mut next)], cap);
+            check_lockstep([near.clone(), a.clone(), near, a], cap);
+        }
+        // Exceptional shifts (a cyclic permutation) in lockstep, and the cap hit by both.
+        let cyclic16 = cyclic(16);
+        let mut scaled = cyclic16.clone();
+        scaled.iter_mut().for_each(|x| *x *= 3.0);
+        check_lockstep([cyclic16.clone(), scaled.clone()], cap);
+        assert_eq!(check_lockstep([cyclic16.clone(), scaled], 5), 2);
+        // Parting in the middle of a sweep (as when a reflector vanishes in one matrix
+        // only), at every sweep the pair runs in lockstep.
+        let a = random_hessenberg(&mut next);
+        for sweep in 1..30 {
+            check_lockstep_parting([a.clone(), a.clone()], cap, Some(sweep));
+        }
+    }
+
+    #[test]
+    fn lockstep_balancing_is_bitwise_that_of_single_runs() {
+        let mut state = 31337_u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for case in 0..20 {
+            // Badly scaled rows and columns (several sweeps), an already balanced matrix
+            // (converges at once) and a zero row (skipped) side by side.
+            let mut mats: [Vec<f64>; 3] =
+                std::array::from_fn(|_| (0..256).map(|_| next()).collect());
+            for (k, x) in mats[0].iter_mut().enumerate() {
+                *x *= 10f64.powi(((k / 16) as i32 - (k % 16) as i32) * (case % 4));
+            }
+            for x in mats[2][5 * 16..6 * 16].iter_mut() {
+                *x = 0.0;
+            }
+            let alone: Vec<Vec<f64>> = mats
+                .iter()
+                .map(|m| {
+                    let mut h = m.clone();
+                    balance(&mut h, 16);
+                    h
+                })
+                .collect();
+            let mut copies = mats.clone();
+            let refs: [&mut [f64]; 3] = {
+                let mut it = copies.iter_mut();
+                std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
+            };
+            balance_lockstep(refs);
+            for (a, t) in alone.iter().zip(&copies) {
+                let bits = |v: &Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(a), bits(t));
+            }
+        }
+    }
+
+    #[test]
+    fn lockstep_reduction_is_bitwise_that_of_single_runs() {
+        let mut state = 777_u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let cap = max_iterations_per_eigenvalue(16);
+        for case in 0..30 {
+            let mut mats: [Vec<f64>; 4] =
+                std::array::from_fn(|_| (0..256).map(|_| next()).collect());
+            if case % 3 == 1 {
+                // A zero column below the diagonal (a zero pivot: the step is skipped) in one
+                // matrix, zero multipliers in another.
+                for r in 2..16 {
+                    mats[1][r * 16] = 0.0;
+                }
+                mats[2][3 * 16 + 1] = 0.0;
+                mats[2][5 * 16 + 1] = 0.0;
+            }
+            if case % 3 == 2 {
+                mats[3] = mats[0].clone();
+            }
+            let alone: Vec<Result<Vec<Complex64>>> = mats
+                .iter()
+                .map(|m| {
+                    let mut h = m.clone();
+                    hessenberg_elimination(&mut h, 16);
+                    hessenberg_eigenvalues_capped(&mut h, 16, cap)
+                })
+                .collect();
+            let mut copies = mats.clone();
+            let refs: [&mut [f64]; 4] = {
+                let mut it = copies.iter_mut();
+                std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
+            };
+            let together = eigenvalues_lockstep_elimination(refs, cap);
+            for (a, t) in alone.iter().zip(&together) {
+                let (a, t) = (a.as_ref().unwrap(), t.as_ref().unwrap());
+                assert_eq!(a.len(), t.len());
+                for (x, y) in a.iter().zip(t) {
+                    assert_eq!(
+                        (x.re.to_bits(), x.im.to_bits()),
+                        (y.re.to_bits(), y.im.to_bits())
+                    );
+                }
+            }
+        }
     }
 
     #[test]
