@@ -453,16 +453,14 @@ fn reduced_candidates(sm: &StateMatrices, v_max: f64) -> Result<Option<Vec<f64>>
 enum Prepared {
     /// Candidates and the floor flag of [`candidates_and_floor`] (or its error).
     Done(Result<(Vec<f64>, bool)>),
-    /// The shift-free pencil's matrix `N` ([`shift_free_solve`], not yet balanced), and
-    /// the pencil itself for the shifted form if `N` is not accepted after balancing.
+    /// The shift-free pencil's matrix `N` ([`shift_free_solve`], not yet balanced).
     Pencil(Box<Pencil>),
 }
 
-/// The matrices of [`Prepared::Pencil`].
+/// The matrix of [`Prepared::Pencil`] (the pencil itself is rebuilt in the rare case that
+/// the shifted form is needed).
 struct Pencil {
     n: [f64; 256],
-    f0: [f64; 256],
-    f1: [f64; 256],
 }
 
 impl Pencil {
@@ -478,7 +476,8 @@ impl Pencil {
         if shift_free_accepted(&self.n, v_max) {
             shift_free_roots(eigen(), v_max)
         } else {
-            shifted_or_full(sm, v_max, shifted_candidates(&self.f0, &self.f1, v_max))
+            let (f0, f1) = reduced_hopf_pencil(sm).expect("the pencil N was solved from");
+            shifted_or_full(sm, v_max, shifted_candidates(&f0, &f1, v_max))
         }
     }
 }
@@ -507,7 +506,7 @@ fn prepare_candidates(sm: &StateMatrices, v_max: f64) -> Prepared {
         None => Ok(None),
         Some((f0, f1)) => {
             if let Some(n) = shift_free_solve(&f0, &f1) {
-                return Prepared::Pencil(Box::new(Pencil { n: *n, f0, f1 }));
+                return Prepared::Pencil(Box::new(Pencil { n: *n }));
             }
             shifted_candidates(&f0, &f1, v_max)
         }
