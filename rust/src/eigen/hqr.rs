@@ -86,23 +86,7 @@ fn balance_g(a: &mut [f64], order: impl Order) {
                     r += at(a, n, i, j).abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
-                continue;
-            }
-            let s = c + r;
-            let mut f = 1.0;
-            // Bounded: finite doubles differ by at most 2^2100.
-            while c < r / 2.0 && f < 1e300 {
-                c *= 2.0;
-                r /= 2.0;
-                f *= 2.0;
-            }
-            while c >= r * 2.0 && f > 1e-300 {
-                c /= 2.0;
-                r *= 2.0;
-                f /= 2.0;
-            }
-            if c + r < 0.95 * s {
+            if let Some(f) = balance_scale(c, r) {
                 converged = false;
                 for j in 0..n {
                     a[j * n + i] *= f;
@@ -114,6 +98,30 @@ fn balance_g(a: &mut [f64], order: impl Order) {
             return;
         }
     }
+}
+
+/// The power of two `f` by which balancing scales column `i` (and row `i` by `1/f`), given
+/// the column's and the row's off-diagonal absolute sums `c` and `r`; `None` when the
+/// index is left alone (a zero sum, or less than a 5 % reduction of `c + r`).
+#[inline(always)]
+fn balance_scale(mut c: f64, mut r: f64) -> Option<f64> {
+    if c == 0.0 || r == 0.0 {
+        return None;
+    }
+    let s = c + r;
+    let mut f = 1.0;
+    // Bounded: finite doubles differ by at most 2^2100.
+    while c < r / 2.0 && f < 1e300 {
+        c *= 2.0;
+        r /= 2.0;
+        f *= 2.0;
+    }
+    while c >= r * 2.0 && f > 1e-300 {
+        c /= 2.0;
+        r *= 2.0;
+        f /= 2.0;
+    }
+    (c + r < 0.95 * s).then_some(f)
 }
 
 /// Reduces the row-major matrix to upper Hessenberg form in place (Householder
@@ -648,23 +656,7 @@ pub fn balance_lockstep<const L: usize>(hs: [&mut [f64]; L]) {
             let mut f = [1.0_f64; L];
             let mut any = false;
             for j in 0..L {
-                let (mut c, mut r) = (c[j], r[j]);
-                if c == 0.0 || r == 0.0 {
-                    continue;
-                }
-                let s = c + r;
-                let mut fj = 1.0;
-                while c < r / 2.0 && fj < 1e300 {
-                    c *= 2.0;
-                    r /= 2.0;
-                    fj *= 2.0;
-                }
-                while c >= r * 2.0 && fj > 1e-300 {
-                    c /= 2.0;
-                    r *= 2.0;
-                    fj /= 2.0;
-                }
-                if c + r < 0.95 * s {
+                if let Some(fj) = balance_scale(c[j], r[j]) {
                     converged[j] = false;
                     f[j] = fj;
                     any = true;
@@ -1128,6 +1120,17 @@ fn eigenvalues_with(
 mod tests {
     use super::*;
 
+    /// A reproducible stream of uniform numbers in [-1, 1) (a 64-bit LCG).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
     fn cyclic(n: usize) -> Vec<f64> {
         let mut a = vec![0.0; n * n];
         for i in 0..n {
@@ -1199,13 +1202,7 @@ mod tests {
 
     #[test]
     fn lockstep_results_are_bitwise_those_of_single_runs() {
-        let mut state = 4242_u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut next = uniform(4242);
         let cap = max_iterations_per_eigenvalue(16);
         for _ in 0..40 {
             let a = random_hessenberg(&mut next);
@@ -1238,13 +1235,7 @@ mod tests {
 
     #[test]
     fn lockstep_balancing_is_bitwise_that_of_single_runs() {
-        let mut state = 31337_u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut next = uniform(31337);
         for case in 0..20 {
             // Badly scaled rows and columns (several sweeps), an already balanced matrix
             // (converges at once) and a zero row (skipped) side by side.
@@ -1279,13 +1270,7 @@ mod tests {
 
     #[test]
     fn lockstep_reduction_is_bitwise_that_of_single_runs() {
-        let mut state = 777_u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut next = uniform(777);
         let cap = max_iterations_per_eigenvalue(16);
         for case in 0..30 {
             let mut mats: [Vec<f64>; 4] =
@@ -1331,13 +1316,7 @@ mod tests {
 
     #[test]
     fn elimination_reduction_keeps_the_eigenvalues() {
-        let mut state = 99_u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut next = uniform(99);
         for n in [5, 8, 16] {
             for _ in 0..20 {
                 let a: Vec<f64> = (0..n * n).map(|_| next()).collect();
