@@ -9,7 +9,7 @@
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use crate::eigen::critical::{critical_speed, critical_speeds_lockstep};
+use crate::eigen::critical::{critical_speed, critical_speeds_lockstep, LOCKSTEP_SETS};
 use crate::eigen::eigenvalues8;
 use crate::error::{BogieError, Result};
 use crate::model::StateMatrices;
@@ -67,7 +67,7 @@ fn annotate(e: BogieError, p: &BogieParams) -> BogieError {
 
 /// Sets computed together by [`critical_speeds_lockstep`] (their 16 x 16 QR iterations in
 /// lockstep; each result bitwise that of [`critical_speed_of`]).
-const GROUP: usize = 4;
+const GROUP: usize = LOCKSTEP_SETS;
 
 /// [`critical_speed_of`] for up to [`GROUP`] sets at once, in order.
 fn critical_speeds_of_group(sets: &[BogieParams], v_max: f64, law: ContactLaw) -> Vec<Result<f64>> {

@@ -454,28 +454,20 @@ enum Prepared {
     /// Candidates and the floor flag of [`candidates_and_floor`] (or its error).
     Done(Result<(Vec<f64>, bool)>),
     /// The shift-free pencil's matrix `N` ([`shift_free_solve`], not yet balanced).
-    Pencil(Box<Pencil>),
+    Pencil(Box<[f64; 256]>),
 }
 
-/// The matrix of [`Prepared::Pencil`] (the pencil itself is rebuilt in the rare case that
-/// the shifted form is needed).
-struct Pencil {
-    n: [f64; 256],
-}
-
-impl Pencil {
-    /// The candidates once `N` is balanced, from its eigenvalues (`eigen` runs the
-    /// Hessenberg reduction and QR iteration on it) if it is accepted, else from the
-    /// shifted form.
-    fn finish(
-        &self,
-        sm: &StateMatrices,
-        v_max: f64,
-        eigen: impl FnOnce() -> Result<Vec<Complex64>>,
-    ) -> Result<(Vec<f64>, bool)> {
-        if shift_free_accepted(&self.n, v_max) {
-            shift_free_roots(eigen(), v_max)
-        } else {
+/// The candidates of a [`Prepared::Pencil`] once its `N` is balanced: from `N`'s
+/// eigenvalues `us` if [`shift_free_accepted`] took it, else (`None`) from the shifted
+/// form, the pencil rebuilt for that rare case.
+fn finish_pencil(
+    sm: &StateMatrices,
+    v_max: f64,
+    us: Option<Result<Vec<Complex64>>>,
+) -> Result<(Vec<f64>, bool)> {
+    match us {
+        Some(us) => shift_free_roots(us, v_max),
+        None => {
             let (f0, f1) = reduced_hopf_pencil(sm).expect("the pencil N was solved from");
             shifted_or_full(sm, v_max, shifted_candidates(&f0, &f1, v_max))
         }
@@ -506,7 +498,7 @@ fn prepare_candidates(sm: &StateMatrices, v_max: f64) -> Prepared {
         None => Ok(None),
         Some((f0, f1)) => {
             if let Some(n) = shift_free_solve(&f0, &f1) {
-                return Prepared::Pencil(Box::new(Pencil { n: *n }));
+                return Prepared::Pencil(n);
             }
             shifted_candidates(&f0, &f1, v_max)
         }
@@ -527,8 +519,8 @@ fn reference_speed(v_max: f64) -> f64 {
 /// relative to `v0` ([`reference_speed`]) or `|v|`, and a pair that passes it gives the two
 /// speeds `Re v -+ |Im v|` bracketing the double root, as two real roots would: the
 /// polish then examines both sides (a touch of the imaginary axis is found either way;
-/// found when the shift-free form turned the two real roots of
-/// `a_touch_is_a_zero_length_interval_in_both_functions` into a pair).
+/// found when the shift-free form turned two real roots of the closing window of
+/// `a_closing_window_is_resolved_the_same_by_both_functions` into a pair).
 fn push_candidate(v: Complex64, v0: f64, v_max: f64, out: &mut Vec<f64>) {
     if v.im.abs() > 1e-6 * v0.max(v.re.abs()) {
         return;
@@ -578,12 +570,12 @@ fn shift_free_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result
 fn shift_free_matrix(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Option<Box<[f64; 256]>> {
     let mut n = shift_free_solve(f0, f1)?;
     crate::eigen::hqr::balance(&mut n[..], 16);
-    shift_free_accepted(&n, v_max).then_some(n)
+    shift_free_accepted(&n[..], v_max).then_some(n)
 }
 
 /// Whether the balanced `N` is compact enough for the shift-free form
 /// ([`SHIFT_FREE_MAX_SPREAD`]).
-fn shift_free_accepted(n: &[f64; 256], v_max: f64) -> bool {
+fn shift_free_accepted(n: &[f64], v_max: f64) -> bool {
     let row_sum = |r: &[f64]| r.iter().map(|x| x.abs()).sum::<f64>();
     let spread = n.chunks_exact(16).map(row_sum).fold(0.0_f64, f64::max) * v_max;
     !(spread.is_nan() || spread > SHIFT_FREE_MAX_SPREAD)
@@ -686,10 +678,10 @@ pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
 fn candidates_and_floor(sm: &StateMatrices, v_max: f64) -> Result<(Vec<f64>, bool)> {
     match prepare_candidates(sm, v_max) {
         Prepared::Done(r) => r,
-        Prepared::Pencil(mut p) => {
-            crate::eigen::hqr::balance(&mut p.n, 16);
-            let mut n = p.n;
-            p.finish(sm, v_max, || shift_free_eigenvalues(&mut n))
+        Prepared::Pencil(mut n) => {
+            crate::eigen::hqr::balance(&mut n[..], 16);
+            let us = shift_free_accepted(&n[..], v_max).then(|| shift_free_eigenvalues(&mut n[..]));
+            finish_pencil(sm, v_max, us)
         }
     }
 }
@@ -1209,6 +1201,10 @@ fn check_v_max(v_max: f64) -> Result<()> {
     }
 }
 
+/// The most sets [`critical_speeds_lockstep`] takes at once: the lanes of the lockstep
+/// routines.
+pub const LOCKSTEP_SETS: usize = crate::eigen::hqr::MAX_LANES;
+
 /// [`critical_speed`] of up to four sets at once, in order: their 16 x 16 Hessenberg
 /// reductions and QR iterations run in lockstep
 /// ([`crate::eigen::hqr::eigenvalues_lockstep_elimination`]), the rest
@@ -1216,75 +1212,65 @@ fn check_v_max(v_max: f64) -> Result<()> {
 /// lockstep iteration does the same arithmetic on each matrix). The form used for maps,
 /// where neighbouring points keep in lockstep for about nine tenths of the iteration.
 pub fn critical_speeds_lockstep(sms: &[&StateMatrices], v_max: f64) -> Vec<Result<f64>> {
-    assert!(sms.len() <= 4, "at most four sets");
+    assert!(sms.len() <= LOCKSTEP_SETS, "at most {LOCKSTEP_SETS} sets");
     if let Err(e) = check_v_max(v_max) {
         return sms.iter().map(|_| Err(e.clone())).collect();
     }
     let mut prepared: Vec<Prepared> = sms.iter().map(|sm| prepare_candidates(sm, v_max)).collect();
     // Balance the shift-free matrices together, then reduce and iterate together those the
     // shift-free form accepts; each step is bitwise its single-set counterpart.
-    let mut pencils: Vec<&mut Pencil> = prepared
+    let mut ns: Vec<&mut [f64]> = prepared
         .iter_mut()
         .filter_map(|p| match p {
-            Prepared::Pencil(h) => Some(&mut **h),
+            Prepared::Pencil(n) => Some(&mut n[..]),
             Prepared::Done(_) => None,
         })
         .collect();
-    {
-        let mut ns: Vec<&mut [f64]> = pencils.iter_mut().map(|p| &mut p.n[..]).collect();
-        match ns.len() {
-            0 => {}
-            1 => crate::eigen::hqr::balance(ns[0], 16),
-            2 => balance_of::<2>(&mut ns),
-            3 => balance_of::<3>(&mut ns),
-            _ => balance_of::<4>(&mut ns),
-        }
+    match ns.len() {
+        0 => {}
+        1 => crate::eigen::hqr::balance(ns[0], 16),
+        2 => crate::eigen::hqr::balance_lockstep(lanes::<2>(&mut ns)),
+        3 => crate::eigen::hqr::balance_lockstep(lanes::<3>(&mut ns)),
+        _ => crate::eigen::hqr::balance_lockstep(lanes::<4>(&mut ns)),
     }
-    let mut work: Vec<[f64; 256]> = pencils
-        .iter()
-        .filter(|p| shift_free_accepted(&p.n, v_max))
-        .map(|p| p.n)
+    let accepted: Vec<bool> = ns.iter().map(|n| shift_free_accepted(n, v_max)).collect();
+    let mut taken: Vec<&mut [f64]> = ns
+        .into_iter()
+        .zip(&accepted)
+        .filter_map(|(n, &a)| a.then_some(n))
         .collect();
     let cap = crate::eigen::hqr::max_iterations_per_eigenvalue(16);
-    let mut refs: Vec<&mut [f64]> = work.iter_mut().map(|n| &mut n[..]).collect();
-    let mut roots = match refs.len() {
+    use crate::eigen::hqr::eigenvalues_lockstep_elimination as lockstep;
+    let mut roots: std::vec::IntoIter<Result<Vec<Complex64>>> = match taken.len() {
         0 => Vec::new(),
-        1 => vec![shift_free_eigenvalues(refs[0])],
-        2 => lockstep_of::<2>(&mut refs, cap),
-        3 => lockstep_of::<3>(&mut refs, cap),
-        _ => lockstep_of::<4>(&mut refs, cap),
+        1 => vec![shift_free_eigenvalues(taken[0])],
+        2 => lockstep(lanes::<2>(&mut taken), cap).into(),
+        3 => lockstep(lanes::<3>(&mut taken), cap).into(),
+        _ => lockstep(lanes::<4>(&mut taken), cap).into(),
     }
     .into_iter();
+    let mut accepted = accepted.into_iter();
     prepared
         .into_iter()
         .zip(sms)
         .map(|(p, sm)| {
             let candidates = match p {
                 Prepared::Done(r) => r?,
-                Prepared::Pencil(p) => p.finish(sm, v_max, || {
-                    roots.next().expect("the roots of an accepted pencil")
-                })?,
+                Prepared::Pencil(_) => {
+                    let taken = accepted.next().expect("a flag per pencil");
+                    let us = taken.then(|| roots.next().expect("the roots of a taken pencil"));
+                    finish_pencil(sm, v_max, us)?
+                }
             };
             first_crossing(&Scan::with_candidates(sm, v_max, candidates)?)
         })
         .collect()
 }
 
-/// [`crate::eigen::hqr::balance_lockstep`] on `L` matrices.
-fn balance_of<const L: usize>(ns: &mut [&mut [f64]]) {
-    let mut it = ns.iter_mut();
-    let hs: [&mut [f64]; L] = std::array::from_fn(|_| &mut **it.next().expect("L matrices"));
-    crate::eigen::hqr::balance_lockstep(hs);
-}
-
-/// [`crate::eigen::hqr::eigenvalues_lockstep_elimination`] on `L` of the pencils.
-fn lockstep_of<const L: usize>(
-    pencils: &mut [&mut [f64]],
-    cap: usize,
-) -> Vec<Result<Vec<Complex64>>> {
-    let mut it = pencils.iter_mut();
-    let hs: [&mut [f64]; L] = std::array::from_fn(|_| &mut **it.next().expect("L pencils"));
-    crate::eigen::hqr::eigenvalues_lockstep_elimination(hs, cap).into()
+/// The first `L` of `ms` as an array, for the lockstep routines.
+fn lanes<'a, const L: usize>(ms: &'a mut [&mut [f64]]) -> [&'a mut [f64]; L] {
+    let mut it = ms.iter_mut();
+    std::array::from_fn(|_| &mut **it.next().expect("L matrices"))
 }
 
 /// The first-crossing search of [`critical_speed`] on a scan.

@@ -284,7 +284,7 @@ pub fn hessenberg_eigenvalues_capped(
 ///
 /// Split into [`QrLane::plan`] (deflation, shifts), [`QrLane::setup_sweep`] (where the
 /// sweep starts, its first reflector) and [`QrLane::step`] (one bulge-chasing step), so
-/// that [`hessenberg_eigenvalues_lockstep`] can hand a matrix over to it at any of those
+/// that [`eigenvalues_lockstep_elimination`] can hand a matrix over to it at any of those
 /// points and the result stays bitwise that of a run from the start.
 struct QrLane<'a, O: Order> {
     h: &'a mut [f64],
@@ -345,14 +345,23 @@ fn block_roots(x: f64, y: f64, w: f64, shift: f64) -> [Complex64; 2] {
     }
 }
 
+// The scalar tests and formulas of the iteration, on the entries `e(i, j)` of one matrix:
+// the single-matrix iteration reads them from its row-major slice, the lockstep one from
+// its lane, so both run exactly the same arithmetic.
+
 /// The Wilkinson-type exceptional shift of LAPACK's dlahqr, from the bottom (`bottom`)
 /// or the top of the active block: `(x, y, w)` for the double shift.
 #[inline(always)]
-fn exceptional_shift(h: &[f64], n: usize, l: usize, nu: usize, bottom: bool) -> (f64, f64, f64) {
+fn exceptional_shift(
+    e: impl Fn(usize, usize) -> f64,
+    l: usize,
+    nu: usize,
+    bottom: bool,
+) -> (f64, f64, f64) {
     let s = if bottom {
-        at(h, n, nu, nu - 1).abs() + at(h, n, nu - 1, nu - 2).abs()
+        e(nu, nu - 1).abs() + e(nu - 1, nu - 2).abs()
     } else {
-        at(h, n, l + 1, l).abs() + at(h, n, l + 2, l + 1).abs()
+        e(l + 1, l).abs() + e(l + 2, l + 1).abs()
     };
     let x = 0.75 * s;
     (x, x, -0.4375 * s * s)
@@ -362,38 +371,42 @@ fn exceptional_shift(h: &[f64], n: usize, l: usize, nu: usize, bottom: bool) -> 
 /// the sweep at row `m` (the test of EISPACK's hqr, invariant under scaling `(p, q, r)`,
 /// so it runs on `p h[m+1, m]` and without divisions).
 #[inline(always)]
-fn sweep_can_start(h: &[f64], n: usize, m: usize, x: f64, y: f64, w: f64) -> bool {
-    let z = at(h, n, m, m);
+fn sweep_can_start(e: impl Fn(usize, usize) -> f64, m: usize, (x, y, w): (f64, f64, f64)) -> bool {
+    let z = e(m, m);
     let (rr, ss) = (x - z, y - z);
-    let sub = at(h, n, m + 1, m);
-    let p = (rr * ss - w) + at(h, n, m, m + 1) * sub;
-    let q = at(h, n, m + 1, m + 1) - z - rr - ss;
-    let r = at(h, n, m + 2, m + 1);
-    let u = at(h, n, m, m - 1).abs() * (q.abs() + r.abs()) * sub.abs();
-    let v = p.abs() * (at(h, n, m - 1, m - 1).abs() + z.abs() + at(h, n, m + 1, m + 1).abs());
+    let sub = e(m + 1, m);
+    let p = (rr * ss - w) + e(m, m + 1) * sub;
+    let q = e(m + 1, m + 1) - z - rr - ss;
+    let r = e(m + 2, m + 1);
+    let u = e(m, m - 1).abs() * (q.abs() + r.abs()) * sub.abs();
+    let v = p.abs() * (e(m - 1, m - 1).abs() + z.abs() + e(m + 1, m + 1).abs());
     u <= f64::EPSILON * v
 }
 
 /// The first column `(p, q, r)` of the double-shift polynomial at row `m`, normalised.
 #[inline(always)]
-fn first_column(h: &[f64], n: usize, m: usize, x: f64, y: f64, w: f64) -> (f64, f64, f64) {
-    let z = at(h, n, m, m);
+fn first_column(
+    e: impl Fn(usize, usize) -> f64,
+    m: usize,
+    (x, y, w): (f64, f64, f64),
+) -> (f64, f64, f64) {
+    let z = e(m, m);
     let (rr, ss) = (x - z, y - z);
-    let p = (rr * ss - w) / at(h, n, m + 1, m) + at(h, n, m, m + 1);
-    let q = at(h, n, m + 1, m + 1) - z - rr - ss;
-    let r = at(h, n, m + 2, m + 1);
+    let p = (rr * ss - w) / e(m + 1, m) + e(m, m + 1);
+    let q = e(m + 1, m + 1) - z - rr - ss;
+    let r = e(m + 2, m + 1);
     let s = p.abs() + q.abs() + r.abs();
     (p / s, q / s, r / s)
 }
 
 /// Whether the subdiagonal entry `h[l, l-1]` is negligible (EISPACK's test).
 #[inline(always)]
-fn negligible(h: &[f64], n: usize, l: usize, norm: f64) -> bool {
-    let mut s = at(h, n, l - 1, l - 1).abs() + at(h, n, l, l).abs();
+fn negligible(e: impl Fn(usize, usize) -> f64, l: usize, norm: f64) -> bool {
+    let mut s = e(l - 1, l - 1).abs() + e(l, l).abs();
     if s == 0.0 {
         s = norm;
     }
-    at(h, n, l, l - 1).abs() <= f64::EPSILON * s
+    e(l, l - 1).abs() <= f64::EPSILON * s
 }
 
 impl<'a, O: Order> QrLane<'a, O> {
@@ -436,7 +449,7 @@ impl<'a, O: Order> QrLane<'a, O> {
             // Look for a single small subdiagonal element.
             let mut l = nu;
             while l >= 1 {
-                if negligible(h, n, l, self.norm) {
+                if negligible(|i, j| h[i * n + j], l, self.norm) {
                     h[l * n + l - 1] = 0.0;
                     break;
                 }
@@ -477,7 +490,7 @@ impl<'a, O: Order> QrLane<'a, O> {
                 for i in 0..=nu {
                     h[i * n + i] -= x;
                 }
-                (x, y, w) = exceptional_shift(h, n, l, nu, (self.its / 10) % 2 == 1);
+                (x, y, w) = exceptional_shift(|i, j| h[i * n + j], l, nu, (self.its / 10) % 2 == 1);
             }
             self.its += 1;
             self.setup_sweep(l, x, y, w);
@@ -495,12 +508,12 @@ impl<'a, O: Order> QrLane<'a, O> {
         let h = &mut *self.h;
         let mut m = nu - 2;
         while m > l {
-            if sweep_can_start(h, n, m, x, y, w) {
+            if sweep_can_start(|i, j| h[i * n + j], m, (x, y, w)) {
                 break;
             }
             m -= 1;
         }
-        (self.p, self.q, self.r) = first_column(h, n, m, x, y, w);
+        (self.p, self.q, self.r) = first_column(|i, j| h[i * n + j], m, (x, y, w));
         for i in (m + 2)..=nu {
             h[i * n + i - 2] = 0.0;
             if i != m + 2 {
@@ -619,20 +632,23 @@ fn hqr_g(h: &mut [f64], cap: usize, order: impl Order) -> Result<Vec<Complex64>>
     QrLane::new(h, cap, order).finish()
 }
 
-/// Order of the matrices [`hessenberg_eigenvalues_lockstep`] takes: the Hopf pencil's.
+/// Order of the matrices the lockstep routines take: the Hopf pencil's.
 const LOCKSTEP_N: usize = 16;
 
-/// Where [`hessenberg_eigenvalues_lockstep`] hands its matrices over to [`QrLane`]s.
+/// The most matrices the lockstep routines take at once.
+pub const MAX_LANES: usize = 4;
+
+/// Where the lockstep QR iteration hands its matrices over to [`QrLane`]s.
 enum Handoff {
     /// At the start of a plan (nothing of it done yet).
     Plan,
     /// After the shifts of a sweep on the active block from row `l`: each lane's `(x, y, w)`.
-    Setup(usize, [(f64, f64, f64); 4]),
+    Setup(usize, [(f64, f64, f64); MAX_LANES]),
     /// Before step `k` of the sweep `(l, m)`, with each lane's first column `(p, q, r)`.
-    Step(usize, usize, usize, [(f64, f64, f64); 4]),
+    Step(usize, usize, usize, [(f64, f64, f64); MAX_LANES]),
 }
 
-/// [`balance`] on `L <= 4` matrices of order 16 at once, their sums and scalings side by
+/// [`balance`] on `L <= MAX_LANES` matrices of order 16 at once, their sums and scalings side by
 /// side: each result is bitwise that of `balance` on the matrix alone. A matrix that has
 /// converged goes on through the sweeps the others still need, unchanged: a sweep that
 /// changed nothing changes nothing when repeated, and a scale of 1 is exact.
@@ -676,35 +692,22 @@ pub fn balance_lockstep<const L: usize>(hs: [&mut [f64]; L]) {
         }
     }
     for (j, h) in hs.into_iter().enumerate() {
-        for (x, e) in h.iter_mut().zip(g.iter()) {
-            *x = e[j];
-        }
+        deinterleave(&g, j, h);
     }
 }
 
-/// [`hessenberg_eigenvalues_capped`] on `L <= 4` upper Hessenberg matrices of order 16 at
-/// once, in lockstep: stored entry by entry side by side, so that every instruction of a
-/// QR sweep (the index arithmetic, the loop control, the loads and stores of a whole
-/// group) serves all of them, and the arithmetic runs on short vectors.
+/// The eigenvalues of `L <= MAX_LANES` general 16 x 16 matrices at once, in lockstep: stored
+/// entry by entry side by side, so that every instruction of the Hessenberg reduction by
+/// elimination and of the QR sweeps (the index arithmetic, the loop control, the loads and
+/// stores of a whole group) serves all of them, and the arithmetic runs on short vectors.
 ///
-/// Lockstep holds while every matrix takes the same decisions (where the active block
-/// ends, where the sweep starts); neighbouring points of a map do for about nine tenths
-/// of the work. At the first difference the matrices go their own ways, each from exactly
-/// where it stood ([`QrLane`]). Each matrix sees the same floating-point operations in
-/// the same order as in a run of its own, so each result is bitwise that of
-/// [`hessenberg_eigenvalues_capped`] (tests).
-pub fn hessenberg_eigenvalues_lockstep<const L: usize>(
-    hs: [&mut [f64]; L],
-    cap: usize,
-) -> [Result<Vec<Complex64>>; L] {
-    let mut g = interleave(&hs);
-    lockstep(&mut g, hs, cap, None)
-}
-
-/// [`hessenberg_eigenvalues_lockstep`] of general 16 x 16 matrices: reduced to Hessenberg
-/// form by elimination in lockstep too ([`hessenberg_elimination`]'s arithmetic on each).
-/// Each result is bitwise that of `hessenberg_elimination` then
-/// [`hessenberg_eigenvalues_capped`] on the matrix alone.
+/// Lockstep holds while every matrix takes the same decisions (its pivots are its own;
+/// in the QR iteration, where the active block ends and where the sweep starts);
+/// neighbouring points of a map do for about four fifths of the sweep work. At the first
+/// difference the matrices go their own ways, each from exactly where it stood
+/// ([`QrLane`]). Each matrix sees the same floating-point operations in the same order as
+/// in a run of its own, so each result is bitwise that of [`hessenberg_elimination`] then
+/// [`hessenberg_eigenvalues_capped`] on the matrix alone (tests).
 pub fn eigenvalues_lockstep_elimination<const L: usize>(
     hs: [&mut [f64]; L],
     cap: usize,
@@ -716,7 +719,7 @@ pub fn eigenvalues_lockstep_elimination<const L: usize>(
 
 /// The matrices entry by entry side by side.
 fn interleave<const L: usize>(hs: &[&mut [f64]; L]) -> [[f64; L]; LOCKSTEP_N * LOCKSTEP_N] {
-    assert!(L <= 4, "at most four matrices");
+    assert!(L <= MAX_LANES, "at most {MAX_LANES} matrices");
     let mut g = [[0.0_f64; L]; LOCKSTEP_N * LOCKSTEP_N];
     for (j, h) in hs.iter().enumerate() {
         assert_eq!(
@@ -729,6 +732,13 @@ fn interleave<const L: usize>(hs: &[&mut [f64]; L]) -> [[f64; L]; LOCKSTEP_N * L
         }
     }
     g
+}
+
+/// Matrix `j` of the interleaved `g`, into `h`.
+fn deinterleave<const L: usize>(g: &[[f64; L]], j: usize, h: &mut [f64]) {
+    for (x, e) in h.iter_mut().zip(g) {
+        *x = e[j];
+    }
 }
 
 /// [`hessenberg_elimination`] on interleaved matrices: the same operations on each; the
@@ -841,14 +851,9 @@ fn lockstep<const L: usize>(
         // every matrix.
         let mut l = nu;
         while l >= 1 {
-            let mut small = 0;
-            for j in 0..L {
-                let mut s = g[idx(l - 1, l - 1)][j].abs() + g[idx(l, l)][j].abs();
-                if s == 0.0 {
-                    s = norm[j];
-                }
-                small += usize::from(g[idx(l, l - 1)][j].abs() <= f64::EPSILON * s);
-            }
+            let small = (0..L)
+                .filter(|&j| negligible(|a, b| g[idx(a, b)][j], l, norm[j]))
+                .count();
             if small == L {
                 for j in 0..L {
                     g[idx(l, l - 1)][j] = 0.0;
@@ -882,7 +887,7 @@ fn lockstep<const L: usize>(
         if its == cap {
             break 'lockstep Handoff::Plan; // each lane reports the cap itself
         }
-        let mut xyw = [(0.0, 0.0, 0.0); 4];
+        let mut xyw = [(0.0, 0.0, 0.0); MAX_LANES];
         for j in 0..L {
             xyw[j] = (x[j], y[j], w[j]);
         }
@@ -895,32 +900,16 @@ fn lockstep<const L: usize>(
                 }
             }
             for (j, t) in xyw.iter_mut().enumerate().take(L) {
-                let s = if bottom {
-                    g[idx(nu, nu - 1)][j].abs() + g[idx(nu - 1, nu - 2)][j].abs()
-                } else {
-                    g[idx(l + 1, l)][j].abs() + g[idx(l + 2, l + 1)][j].abs()
-                };
-                let xs = 0.75 * s;
-                *t = (xs, xs, -0.4375 * s * s);
+                *t = exceptional_shift(|a, b| g[idx(a, b)][j], l, nu, bottom);
             }
         }
         its += 1;
         // Where the sweep starts: the same row in every matrix.
         let mut m = nu - 2;
         while m > l {
-            let mut start = 0;
-            for (j, &(x, y, w)) in xyw.iter().enumerate().take(L) {
-                let z = g[idx(m, m)][j];
-                let (rr, ss) = (x - z, y - z);
-                let sub = g[idx(m + 1, m)][j];
-                let p = (rr * ss - w) + g[idx(m, m + 1)][j] * sub;
-                let q = g[idx(m + 1, m + 1)][j] - z - rr - ss;
-                let r = g[idx(m + 2, m + 1)][j];
-                let u = g[idx(m, m - 1)][j].abs() * (q.abs() + r.abs()) * sub.abs();
-                let v = p.abs()
-                    * (g[idx(m - 1, m - 1)][j].abs() + z.abs() + g[idx(m + 1, m + 1)][j].abs());
-                start += usize::from(u <= f64::EPSILON * v);
-            }
+            let start = (0..L)
+                .filter(|&j| sweep_can_start(|a, b| g[idx(a, b)][j], m, xyw[j]))
+                .count();
             if start == L {
                 break;
             }
@@ -929,15 +918,9 @@ fn lockstep<const L: usize>(
             }
             m -= 1;
         }
-        let mut pqr = [(0.0, 0.0, 0.0); 4];
-        for (j, &(x, y, w)) in xyw.iter().enumerate().take(L) {
-            let z = g[idx(m, m)][j];
-            let (rr, ss) = (x - z, y - z);
-            let p = (rr * ss - w) / g[idx(m + 1, m)][j] + g[idx(m, m + 1)][j];
-            let q = g[idx(m + 1, m + 1)][j] - z - rr - ss;
-            let r = g[idx(m + 2, m + 1)][j];
-            let s = p.abs() + q.abs() + r.abs();
-            pqr[j] = (p / s, q / s, r / s);
+        let mut pqr = [(0.0, 0.0, 0.0); MAX_LANES];
+        for (j, t) in pqr.iter_mut().enumerate().take(L) {
+            *t = first_column(|a, b| g[idx(a, b)][j], m, xyw[j]);
         }
         for i in (m + 2)..=nu {
             g[idx(i, i - 2)] = [0.0; L];
@@ -1055,9 +1038,7 @@ fn lockstep<const L: usize>(
     let mut hs = hs.into_iter();
     std::array::from_fn(|j| {
         let h = hs.next().expect("L matrices");
-        for (x, e) in h.iter_mut().zip(g.iter()) {
-            *x = e[j];
-        }
+        deinterleave(&g[..], j, h);
         let mut lane = QrLane::new(h, cap, order);
         lane.norm = norm[j];
         lane.shift_total = shift_total[j];
