@@ -1098,11 +1098,11 @@ fn eigenvalues_with(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A reproducible stream of uniform numbers in [-1, 1) (a 64-bit LCG).
-    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    pub(crate) fn uniform(seed: u64) -> impl FnMut() -> f64 {
         let mut state = seed;
         move || {
             state = state
