@@ -18,6 +18,7 @@ bound) wherever the elasticity is not negligible (``|p / V_cr dV_cr/dp| >= 1e-3`
 
 from __future__ import annotations
 
+import itertools
 import math
 import pickle
 
@@ -175,9 +176,14 @@ def test_mapping_interface_and_table() -> None:
     with pytest.raises(KeyError, match="kx"):
         s["kx"]
     ranked = s.ranked()
-    assert [abs(r.elasticity) for r in ranked] == sorted(
-        (abs(r.elasticity) for r in ranked), reverse=True
-    )
+    # Descending, with elasticities equal to 9 digits (r0 and delta0: exactly opposite in
+    # exact arithmetic, not always in the last bit) as ties in the canonical order.
+    keys = [float(f"{abs(r.elasticity):.9g}") for r in ranked]
+    assert keys == sorted(keys, reverse=True)
+    order = [info.name for info in br.PARAMETERS]
+    for a, b in itertools.pairwise(ranked):
+        if float(f"{abs(a.elasticity):.9g}") == float(f"{abs(b.elasticity):.9g}"):
+            assert order.index(a.name) < order.index(b.name), (a.name, b.name)
     assert {r.name for r in ranked} == set(s)
     df = s.to_pandas()
     assert list(df.index) == [r.name for r in ranked]

@@ -43,6 +43,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use crate::eigen::hopf_newton;
+use crate::eigen::hqr::EliminationForm;
 use crate::eigen::modes::eigenvector;
 use crate::eigen::{eigenvalues, eigenvalues8};
 use crate::error::{BogieError, Result};
@@ -199,8 +200,9 @@ fn abs_max(xs: &[f64]) -> f64 {
 /// Equilibrates the row-major `n x n` system `A X = B` in place: `A <- Dr A Dc`,
 /// `B <- Dr B Dc`, with `Dr` scaling every row of `A` to a largest entry near 1 and then
 /// `Dc` every column (powers of two, so no rounding). The solution becomes
-/// `Dc^-1 X Dc`, similar to `X`: the same eigenvalues.
-fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) {
+/// `Dc^-1 X Dc`, similar to `X`: the same eigenvalues. Returns `Dc` (the first `n`
+/// entries).
+fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) -> [f64; 32] {
     for r in 0..n {
         let f = inverse_power_of_two(abs_max(&a[r * n..(r + 1) * n]));
         a[r * n..(r + 1) * n].iter_mut().for_each(|x| *x *= f);
@@ -208,8 +210,8 @@ fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) {
     }
     // Column maxima and scales row by row (contiguous), the same values as column by column.
     assert!(n <= 32, "equilibrate: n <= 32");
-    let mut f = [0.0_f64; 32];
-    let f = &mut f[..n];
+    let mut scales = [0.0_f64; 32];
+    let f = &mut scales[..n];
     for row in a.chunks_exact(n) {
         for (m, x) in f.iter_mut().zip(row) {
             *m = m.max(x.abs());
@@ -222,6 +224,7 @@ fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) {
             *y *= s;
         }
     }
+    scales
 }
 
 /// The 16 x 16 Hopf pencil of the second-order structure: `(F0 + u F1) z = 0`, `u = 1/V`.
@@ -470,7 +473,44 @@ enum Prepared {
     /// Candidates and the floor flag of [`candidates_and_floor`] (or its error).
     Done(Result<(Vec<f64>, bool)>),
     /// The shift-free pencil's matrix `N` ([`shift_free_solve`], not yet balanced).
-    Pencil(Box<[f64; 256]>),
+    Pencil(Box<PencilSolve>),
+}
+
+/// The shift-free pencil's matrix `N = -F1^-1 F0` as its eigenvalues are computed, with
+/// what it takes to read the pencil's kernel at a root afterwards in `O(n^2)`
+/// ([`PencilSolve::kernel`], the start of the Newton polish).
+pub(crate) struct PencilSolve {
+    /// `D^-1 N D`: equilibrated, then balanced, then reduced and iterated on in place.
+    n: [f64; 256],
+    /// The diagonal of `D`: the equilibration's column scales times the balancing's.
+    scale: [f64; 16],
+    /// The Hessenberg form of the balanced matrix and its transformations.
+    form: crate::eigen::hqr::EliminationForm,
+}
+
+impl PencilSolve {
+    /// Balances `n`, keeping the scales.
+    fn balance(&mut self) {
+        crate::eigen::hqr::balance_scaled(&mut self.n[..], &mut self.scale);
+    }
+
+    /// The eigenvalues `u` of the balanced `n` (consumed): Hessenberg form by elimination
+    /// (kept in `form`), then the QR iteration.
+    fn eigenvalues(&mut self) -> Result<Vec<Complex64>> {
+        crate::eigen::hqr::eigenvalues_kept(&mut self.n[..], &mut self.form)
+    }
+
+    /// A kernel vector of `F0 + u F1` at a root `u` of the pencil (an eigenvalue of `N`),
+    /// in the unknowns' order (`R`, then `S`): the null vector of the Hessenberg form
+    /// mapped back through the reduction, the balancing and the equilibration. `None` if
+    /// the form has a zero pivot there.
+    pub(crate) fn kernel(&self, u: f64) -> Option<[f64; 16]> {
+        let mut z = self.form.null_vector(u)?;
+        for (x, d) in z.iter_mut().zip(&self.scale) {
+            *x *= d;
+        }
+        Some(z)
+    }
 }
 
 /// The candidates of a [`Prepared::Pencil`] once its `N` is balanced: from `N`'s
@@ -513,8 +553,8 @@ fn prepare_candidates(sm: &StateMatrices, v_max: f64) -> Prepared {
     let reduced = match reduced_hopf_pencil(sm) {
         None => Ok(None),
         Some((f0, f1)) => {
-            if let Some(n) = shift_free_solve(&f0, &f1) {
-                return Prepared::Pencil(n);
+            if let Some(solve) = shift_free_solve(&f0, &f1) {
+                return Prepared::Pencil(solve);
             }
             shifted_candidates(&f0, &f1, v_max)
         }
@@ -573,20 +613,20 @@ const SHIFT_FREE_MAX_SPREAD: f64 = 1e6;
 /// has to be chosen, none can hit a root.
 #[cfg(test)]
 fn shift_free_candidates(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Result<Option<Vec<f64>>> {
-    let Some(mut h) = shift_free_matrix(f0, f1, v_max) else {
+    let Some(mut solve) = shift_free_matrix(f0, f1, v_max) else {
         return Ok(None);
     };
-    let us = shift_free_eigenvalues(&mut h[..]);
+    let us = solve.eigenvalues();
     Ok(Some(shift_free_roots(us, v_max)?.0))
 }
 
 /// The balanced `N = -F1^-1 F0` of [`shift_free_candidates`] (row-major), or `None` if
 /// the shift-free form is not used.
 #[cfg(test)]
-fn shift_free_matrix(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Option<Box<[f64; 256]>> {
-    let mut n = shift_free_solve(f0, f1)?;
-    crate::eigen::hqr::balance(&mut n[..], 16);
-    shift_free_accepted(&n[..], v_max).then_some(n)
+fn shift_free_matrix(f0: &[f64; 256], f1: &[f64; 256], v_max: f64) -> Option<Box<PencilSolve>> {
+    let mut solve = shift_free_solve(f0, f1)?;
+    solve.balance();
+    shift_free_accepted(&solve.n, v_max).then_some(solve)
 }
 
 /// Whether the balanced `N` is compact enough for the shift-free form
@@ -599,10 +639,16 @@ fn shift_free_accepted(n: &[f64], v_max: f64) -> bool {
 
 /// `N = -F1^-1 F0` (equilibrated, not yet balanced), or `None` if `F1` is (numerically)
 /// singular or `N` not finite.
-fn shift_free_solve(f0: &[f64; 256], f1: &[f64; 256]) -> Option<Box<[f64; 256]>> {
-    let (mut a, mut n) = (*f1, *f0);
+fn shift_free_solve(f0: &[f64; 256], f1: &[f64; 256]) -> Option<Box<PencilSolve>> {
+    let mut solve = Box::new(PencilSolve {
+        n: *f0,
+        scale: [1.0; 16],
+        form: Default::default(),
+    });
+    let mut a = *f1;
+    let n = &mut solve.n;
     // The solution becomes Dc^-1 (F1^-1 F0) Dc: the same eigenvalues.
-    equilibrate(&mut a, &mut n, 16);
+    let dc = equilibrate(&mut a, n, 16);
     let mut sym = [0.0; 100];
     let mut anti = [0.0; 36];
     for r in 0..10 {
@@ -621,14 +667,8 @@ fn shift_free_solve(f0: &[f64; 256], f1: &[f64; 256]) -> Option<Box<[f64; 256]>>
     if n.iter().any(|x| !x.is_finite()) {
         return None;
     }
-    Some(Box::new(n))
-}
-
-/// The eigenvalues `u` of [`shift_free_matrix`]'s matrix (consumed): Hessenberg form by
-/// elimination, then the QR iteration.
-fn shift_free_eigenvalues(n: &mut [f64]) -> Result<Vec<Complex64>> {
-    crate::eigen::hqr::hessenberg_elimination(n, 16);
-    crate::eigen::hqr::hessenberg_eigenvalues(n, 16)
+    solve.scale.copy_from_slice(&dc[..16]);
+    Some(solve)
 }
 
 /// The candidates from the eigenvalues `u` of [`shift_free_matrix`]'s matrix, and
@@ -687,20 +727,27 @@ pub fn hopf_candidates(sm: &StateMatrices, v_max: f64) -> Result<Vec<f64>> {
     Ok(candidates_and_floor(sm, v_max)?.0)
 }
 
-/// [`hopf_candidates`], and whether the pencil is known to have no root at all (real or
+/// [`hopf_candidates`], whether the pencil is known to have no root at all (real or
 /// not) below `LOW_SPEED_FLOOR * v_max` (true when the shift-free form was used: its
 /// spread bound [`SHIFT_FREE_MAX_SPREAD`] bounds every `|u|` by `1e6 / v_max`, the
-/// spectral radius being at most the largest row sum).
-fn candidates_and_floor(sm: &StateMatrices, v_max: f64) -> Result<(Vec<f64>, bool)> {
+/// spectral radius being at most the largest row sum), and the shift-free solve when it
+/// gave the roots (the pencil's kernel at a root, [`PencilSolve::kernel`]).
+fn candidates_and_floor(sm: &StateMatrices, v_max: f64) -> Result<Candidates> {
     match prepare_candidates(sm, v_max) {
-        Prepared::Done(r) => r,
-        Prepared::Pencil(mut n) => {
-            crate::eigen::hqr::balance(&mut n[..], 16);
-            let us = shift_free_accepted(&n[..], v_max).then(|| shift_free_eigenvalues(&mut n[..]));
-            finish_pencil(sm, v_max, us)
+        Prepared::Done(r) => r.map(|(c, floor)| (c, floor, None)),
+        Prepared::Pencil(mut solve) => {
+            solve.balance();
+            let us = shift_free_accepted(&solve.n, v_max).then(|| solve.eigenvalues());
+            let taken = us.is_some();
+            let (c, floor) = finish_pencil(sm, v_max, us)?;
+            Ok((c, floor, taken.then_some(solve)))
         }
     }
 }
+
+/// What [`candidates_and_floor`] finds: the candidate speeds, the floor flag and the
+/// shift-free solve if it gave them.
+type Candidates = (Vec<f64>, bool, Option<Box<PencilSolve>>);
 
 /// Relative margin by which every eigenvalue of `C1` and of `C1^-1 K` must lie in the right
 /// half-plane for [`stable_at_low_speed`] to decide.
@@ -898,8 +945,21 @@ fn nearest_upper(a: &Mat8, target: Complex64) -> Result<Option<Complex64>> {
 /// The fast polish of candidate `v` ([`hopf_newton`]): the Hopf mode's frequency from
 /// the 16 x 16 pencil's kernel, then Newton's method on the 4 x 4 quadratic problem.
 /// `None` whenever it is not decisive; [`polish_hopf`] then decides.
-fn fast_hopf(sm: &StateMatrices, v: f64, lo: f64, hi: f64) -> Option<HopfPoint> {
-    let w2 = hopf_newton::pencil_omega_squared(sm, 1.0 / v)?;
+///
+/// The kernel comes from the shift-free solve's Hessenberg form when there is one
+/// (`O(n^2)`), else from a fresh 16 x 16 factorisation of the pencil at `1/v`.
+fn fast_hopf(
+    sm: &StateMatrices,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    solve: Option<&PencilSolve>,
+) -> Option<HopfPoint> {
+    let u = 1.0 / v;
+    let z = solve
+        .and_then(|s| s.kernel(u))
+        .or_else(|| hopf_newton::pencil_kernel(sm, u))?;
+    let w2 = hopf_newton::omega_squared(sm, u, &z)?;
     let scale = sm.at(v).amax().max(1.0);
     hopf_newton::newton_quadratic(sm, v, w2.sqrt(), lo, hi, scale)
 }
@@ -1120,6 +1180,9 @@ struct Scan<'a> {
     /// ([`stable_at_low_speed`]) and no root of the pencil below the floor, so none between
     /// `V = 0` and the first candidate.
     low_speed_stable: bool,
+    /// The shift-free solve that gave the candidates, if it did: the Newton polish reads
+    /// the pencil's kernel from it ([`fast_hopf`]).
+    solve: Option<Box<PencilSolve>>,
 }
 
 impl<'a> Scan<'a> {
@@ -1132,7 +1195,7 @@ impl<'a> Scan<'a> {
     fn with_candidates(
         sm: &'a StateMatrices,
         v_max: f64,
-        (mut candidates, none_below_floor): (Vec<f64>, bool),
+        (mut candidates, none_below_floor, solve): Candidates,
     ) -> Result<Self> {
         let floor = LOW_SPEED_FLOOR * v_max;
         candidates.retain(|&v| v >= floor && v < v_max);
@@ -1151,6 +1214,7 @@ impl<'a> Scan<'a> {
             candidates,
             samples,
             low_speed_stable,
+            solve,
         })
     }
 
@@ -1219,7 +1283,7 @@ impl<'a> Scan<'a> {
     /// between the neighbouring samples, else the raw candidate).
     fn boundary(&self, i: usize) -> Result<(f64, Option<HopfPoint>)> {
         let (lo, hi) = (self.samples[i], self.samples[i + 1]);
-        if let Some(h) = fast_hopf(self.sm, self.candidates[i], lo, hi) {
+        if let Some(h) = fast_hopf(self.sm, self.candidates[i], lo, hi, self.solve.as_deref()) {
             return Ok((h.speed, Some(h)));
         }
         if let Some(h) = polish_hopf(self.sm, self.candidates[i], lo, hi)? {
@@ -1321,34 +1385,48 @@ pub fn critical_speeds_lockstep(sms: &[&StateMatrices], v_max: f64) -> Vec<Resul
     let mut prepared: Vec<Prepared> = sms.iter().map(|sm| prepare_candidates(sm, v_max)).collect();
     // Balance the shift-free matrices together, then reduce and iterate together those the
     // shift-free form accepts; each step is bitwise its single-set counterpart.
-    let mut ns: Vec<&mut [f64]> = prepared
+    let mut solves: Vec<&mut PencilSolve> = prepared
         .iter_mut()
         .filter_map(|p| match p {
-            Prepared::Pencil(n) => Some(&mut n[..]),
+            Prepared::Pencil(s) => Some(&mut **s),
             Prepared::Done(_) => None,
         })
         .collect();
-    match ns.len() {
-        0 => {}
-        1 => crate::eigen::hqr::balance(ns[0], 16),
-        2 => crate::eigen::hqr::balance_lockstep(lanes::<2>(&mut ns)),
-        3 => crate::eigen::hqr::balance_lockstep(lanes::<3>(&mut ns)),
-        _ => crate::eigen::hqr::balance_lockstep(lanes::<4>(&mut ns)),
+    {
+        let (mut ns, mut scales): (Vec<&mut [f64]>, Vec<&mut [f64; 16]>) = solves
+            .iter_mut()
+            .map(|s| (&mut s.n[..], &mut s.scale))
+            .unzip();
+        use crate::eigen::hqr::balance_lockstep as together;
+        match ns.len() {
+            0 => {}
+            1 => crate::eigen::hqr::balance_scaled(ns[0], scales[0]),
+            2 => together(lanes::<_, 2>(&mut ns), lanes::<_, 2>(&mut scales)),
+            3 => together(lanes::<_, 3>(&mut ns), lanes::<_, 3>(&mut scales)),
+            _ => together(lanes::<_, 4>(&mut ns), lanes::<_, 4>(&mut scales)),
+        }
     }
-    let accepted: Vec<bool> = ns.iter().map(|n| shift_free_accepted(n, v_max)).collect();
-    let mut taken: Vec<&mut [f64]> = ns
+    let accepted: Vec<bool> = solves
+        .iter()
+        .map(|s| shift_free_accepted(&s.n, v_max))
+        .collect();
+    let mut taken: Vec<&mut PencilSolve> = solves
         .into_iter()
         .zip(&accepted)
-        .filter_map(|(n, &a)| a.then_some(n))
+        .filter_map(|(s, &a)| a.then_some(s))
         .collect();
     let cap = crate::eigen::hqr::max_iterations_per_eigenvalue(16);
+    let (mut ns, mut forms): (Vec<&mut [f64]>, Vec<&mut EliminationForm>) = taken
+        .iter_mut()
+        .map(|s| (&mut s.n[..], &mut s.form))
+        .unzip();
     use crate::eigen::hqr::eigenvalues_lockstep_elimination as lockstep;
-    let mut roots: std::vec::IntoIter<Result<Vec<Complex64>>> = match taken.len() {
+    let mut roots: std::vec::IntoIter<Result<Vec<Complex64>>> = match ns.len() {
         0 => Vec::new(),
-        1 => vec![shift_free_eigenvalues(taken[0])],
-        2 => lockstep(lanes::<2>(&mut taken), cap).into(),
-        3 => lockstep(lanes::<3>(&mut taken), cap).into(),
-        _ => lockstep(lanes::<4>(&mut taken), cap).into(),
+        1 => vec![crate::eigen::hqr::eigenvalues_kept(ns[0], forms[0])],
+        2 => lockstep(lanes::<_, 2>(&mut ns), lanes::<_, 2>(&mut forms), cap).into(),
+        3 => lockstep(lanes::<_, 3>(&mut ns), lanes::<_, 3>(&mut forms), cap).into(),
+        _ => lockstep(lanes::<_, 4>(&mut ns), lanes::<_, 4>(&mut forms), cap).into(),
     }
     .into_iter();
     let mut accepted = accepted.into_iter();
@@ -1357,11 +1435,12 @@ pub fn critical_speeds_lockstep(sms: &[&StateMatrices], v_max: f64) -> Vec<Resul
         .zip(sms)
         .map(|(p, sm)| {
             let candidates = match p {
-                Prepared::Done(r) => r?,
-                Prepared::Pencil(_) => {
+                Prepared::Done(r) => r.map(|(c, floor)| (c, floor, None))?,
+                Prepared::Pencil(solve) => {
                     let taken = accepted.next().expect("a flag per pencil");
                     let us = taken.then(|| roots.next().expect("the roots of a taken pencil"));
-                    finish_pencil(sm, v_max, us)?
+                    let (c, floor) = finish_pencil(sm, v_max, us)?;
+                    (c, floor, taken.then_some(solve))
                 }
             };
             first_crossing(&Scan::with_candidates(sm, v_max, candidates)?)
@@ -1370,7 +1449,7 @@ pub fn critical_speeds_lockstep(sms: &[&StateMatrices], v_max: f64) -> Vec<Resul
 }
 
 /// The first `L` of `ms` as an array, for the lockstep routines.
-fn lanes<'a, const L: usize>(ms: &'a mut [&mut [f64]]) -> [&'a mut [f64]; L] {
+fn lanes<'a, T: ?Sized, const L: usize>(ms: &'a mut [&mut T]) -> [&'a mut T; L] {
     let mut it = ms.iter_mut();
     std::array::from_fn(|_| &mut **it.next().expect("L matrices"))
 }
@@ -1879,7 +1958,10 @@ mod fast_polish {
         [w, narrow]
     }
 
-    /// Every candidate of `p`: (fast polish, robust polish).
+    /// Every candidate of `p`: (fast polish, robust polish). The fast polish starts from
+    /// the kernel read off the shift-free solve's Hessenberg form where there is one;
+    /// whenever the start from a fresh factorisation of the pencil also answers, the two
+    /// agree to rounding.
     type Polished = Vec<(Option<HopfPoint>, Option<HopfPoint>)>;
     fn both_polishes(p: &BogieParams, v_max: f64) -> Polished {
         let sm = simplified_state_matrices(p);
@@ -1887,10 +1969,12 @@ mod fast_polish {
         (0..scan.candidates.len())
             .map(|i| {
                 let (v, lo, hi) = (scan.candidates[i], scan.samples[i], scan.samples[i + 1]);
-                (
-                    fast_hopf(&sm, v, lo, hi),
-                    polish_hopf(&sm, v, lo, hi).unwrap(),
-                )
+                let fast = fast_hopf(&sm, v, lo, hi, scan.solve.as_deref());
+                if let (Some(a), Some(b)) = (&fast, &fast_hopf(&sm, v, lo, hi, None)) {
+                    assert!((a.speed - b.speed).abs() <= 1e-12 * a.speed, "{a:?} {b:?}");
+                    assert_eq!(a.destabilising, b.destabilising);
+                }
+                (fast, polish_hopf(&sm, v, lo, hi).unwrap())
             })
             .collect()
     }
@@ -2003,11 +2087,24 @@ mod fast_polish {
     fn fast_polish_declines_what_it_cannot_decide() {
         let sm = simplified_state_matrices(&BogieParams::default());
         let v = stability_analysis(&sm, 300.0).unwrap().critical_speed();
-        // A window that excludes the root: Newton leaves it, the robust path decides.
-        assert!(fast_hopf(&sm, v, 0.5 * v, v * (1.0 - 1e-7)).is_none());
-        assert!(fast_hopf(&sm, v, 0.5 * v, 1.5 * v).is_some());
+        let fresh = |sm: &StateMatrices, u: f64| {
+            hopf_newton::pencil_kernel(sm, u).and_then(|z| hopf_newton::omega_squared(sm, u, &z))
+        };
+        let scan = Scan::new(&sm, 300.0).unwrap();
+        for solve in [None, scan.solve.as_deref()] {
+            // A window that excludes the root: Newton leaves it, the robust path decides.
+            assert!(fast_hopf(&sm, v, 0.5 * v, v * (1.0 - 1e-7), solve).is_none());
+            assert!(fast_hopf(&sm, v, 0.5 * v, 1.5 * v, solve).is_some());
+        }
         // Not a root of the pencil: the kernel has no Hopf structure.
-        assert!(hopf_newton::pencil_omega_squared(&sm, 1.0 / (0.8 * v)).is_none());
+        assert!(fresh(&sm, 1.0 / (0.8 * v)).is_none());
+        let z = scan
+            .solve
+            .as_ref()
+            .unwrap()
+            .kernel(1.0 / (0.8 * v))
+            .unwrap();
+        assert!(hopf_newton::omega_squared(&sm, 1.0 / (0.8 * v), &z).is_none());
         // Singular K (no lateral or yaw stiffness at all): no reduced pencil.
         let free = BogieParams {
             k_x: 0.0,
@@ -2018,7 +2115,7 @@ mod fast_polish {
             ..BogieParams::default()
         };
         let smf = simplified_state_matrices(&free);
-        assert!(hopf_newton::pencil_omega_squared(&smf, 1.0 / 50.0).is_none());
+        assert!(fresh(&smf, 1.0 / 50.0).is_none());
     }
 
     #[test]

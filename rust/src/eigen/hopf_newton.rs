@@ -49,10 +49,10 @@ fn blocks(sm: &StateMatrices) -> (Mat4, Mat4, Mat4) {
     (k, c0, c1)
 }
 
-/// `omega^2` of the Hopf mode at a root `u` of the 16 x 16 pencil, from the pencil's
-/// kernel (one step of inverse iteration), or `None` if the kernel does not have the
-/// structure of a Hopf mode (`S = omega^2 P` with `omega^2 > 0`).
-pub(crate) fn pencil_omega_squared(sm: &StateMatrices, u: f64) -> Option<f64> {
+/// A kernel vector of the 16 x 16 pencil `F0 + u F1` at a root `u` (one step of inverse
+/// iteration on a fresh factorisation), or `None` on a zero pivot. The unknowns' order:
+/// `R` (symmetric, 10), then `S` (antisymmetric, 6).
+pub(crate) fn pencil_kernel(sm: &StateMatrices, u: f64) -> Option<[f64; 16]> {
     let (k, c0, c1) = blocks(sm);
     let c = c0 + c1 * u;
     let mut a = [0.0; 256];
@@ -65,6 +65,16 @@ pub(crate) fn pencil_omega_squared(sm: &StateMatrices, u: f64) -> Option<f64> {
     if lu_solve(&mut a, &mut z, 16, 1).0 == 0.0 || z.iter().any(|x| !x.is_finite()) {
         return None;
     }
+    Some(z)
+}
+
+/// `omega^2` of the Hopf mode at a root `u` of the 16 x 16 pencil, from the pencil's
+/// kernel `z` there ([`pencil_kernel`], or `critical::PencilSolve::kernel`), or `None` if
+/// the kernel does not have the structure of a Hopf mode (`S = omega^2 P` with
+/// `omega^2 > 0`).
+pub(crate) fn omega_squared(sm: &StateMatrices, u: f64, z: &[f64; 16]) -> Option<f64> {
+    let (k, c0, c1) = blocks(sm);
+    let c = c0 + c1 * u;
     let (mut r, mut s) = (Mat4::zeros(), Mat4::zeros());
     for (col, &zc) in z.iter().enumerate() {
         if col < 10 {

@@ -70,12 +70,22 @@ macro_rules! dispatch {
 /// Balances the row-major `n x n` matrix in place by a diagonal similarity of powers of
 /// two, at most `MAX_BALANCE_SWEEPS` sweeps. The eigenvalues do not change.
 pub fn balance(a: &mut [f64], n: usize) {
-    dispatch!(n, balance_g(a))
+    dispatch!(n, balance_g(a, None))
+}
+
+/// [`balance`] for order 16, multiplying `scale[i]` by the factor applied to column `i`
+/// (row `i` gets its inverse): the result is `D^-1 A D` with `D` the factors' product.
+pub(crate) fn balance_scaled(a: &mut [f64], scale: &mut [f64; LOCKSTEP_N]) {
+    balance_g(a, Some(scale), Fixed::<LOCKSTEP_N>);
 }
 
 #[inline(always)]
-fn balance_g(a: &mut [f64], order: impl Order) {
+fn balance_g(a: &mut [f64], mut scale: Option<&mut [f64; LOCKSTEP_N]>, order: impl Order) {
     let n = order.get();
+    assert!(
+        scale.is_none() || n == LOCKSTEP_N,
+        "scales are kept for order 16"
+    );
     for _ in 0..MAX_BALANCE_SWEEPS {
         let mut converged = true;
         for i in 0..n {
@@ -88,6 +98,9 @@ fn balance_g(a: &mut [f64], order: impl Order) {
             }
             if let Some(f) = balance_scale(c, r) {
                 converged = false;
+                if let Some(d) = scale.as_deref_mut() {
+                    d[i] *= f;
+                }
                 for j in 0..n {
                     a[j * n + i] *= f;
                     a[i * n + j] /= f;
@@ -205,12 +218,23 @@ fn hessenberg_g(a: &mut [f64], order: impl Order) {
 /// multiplier by 1, not the growth). For matrices whose eigenvalues are only a starting
 /// point: the 16 x 16 Hopf pencil, whose roots are polished afterwards.
 pub fn hessenberg_elimination(a: &mut [f64], n: usize) {
-    dispatch!(n, elmhes_g(a))
+    dispatch!(n, elmhes_g(a, None))
+}
+
+/// [`hessenberg_elimination`] for order 16, keeping the form and its transformations in
+/// `form` (for [`EliminationForm::null_vector`]); `a` is reduced exactly as by
+/// `hessenberg_elimination`.
+pub(crate) fn hessenberg_elimination_kept(a: &mut [f64], form: &mut EliminationForm) {
+    elmhes_g(a, Some(form), Fixed::<LOCKSTEP_N>);
 }
 
 #[inline(always)]
-fn elmhes_g(a: &mut [f64], order: impl Order) {
+fn elmhes_g(a: &mut [f64], mut form: Option<&mut EliminationForm>, order: impl Order) {
     let n = order.get();
+    assert!(
+        form.is_none() || n == LOCKSTEP_N,
+        "forms are kept for order 16"
+    );
     let mut y_stack = [0.0; 64];
     let mut y_heap = Vec::new();
     let y: &mut [f64] = if n <= 64 {
@@ -228,6 +252,9 @@ fn elmhes_g(a: &mut [f64], order: impl Order) {
                 piv = j;
             }
         }
+        if let Some(f) = form.as_deref_mut() {
+            f.swaps[m] = piv as u8;
+        }
         if piv != m {
             for j in (m - 1)..n {
                 a.swap(piv * n + j, m * n + j);
@@ -244,6 +271,9 @@ fn elmhes_g(a: &mut [f64], order: impl Order) {
         for i in (m + 1)..n {
             let yi = a[i * n + m - 1] / x;
             y[i] = yi;
+            if let Some(f) = form.as_deref_mut() {
+                f.h[i * n + m - 1] = yi;
+            }
             a[i * n + m - 1] = 0.0;
             if yi != 0.0 {
                 any = true;
@@ -262,6 +292,102 @@ fn elmhes_g(a: &mut [f64], order: impl Order) {
             let dot: f64 = row[m + 1..n].iter().zip(ys).map(|(r, w)| r * w).sum();
             row[m] += dot;
         }
+    }
+    if let Some(f) = form {
+        f.keep_hessenberg(|i, j| a[i * n + j]);
+    }
+}
+
+/// [`hessenberg_elimination_kept`] then [`hessenberg_eigenvalues_capped`] (the default
+/// cap) on the row-major 16 x 16 `a` (consumed).
+pub(crate) fn eigenvalues_kept(
+    a: &mut [f64],
+    form: &mut EliminationForm,
+) -> Result<Vec<Complex64>> {
+    hessenberg_elimination_kept(a, form);
+    hessenberg_eigenvalues_capped(a, LOCKSTEP_N, max_iterations_per_eigenvalue(LOCKSTEP_N))
+}
+
+/// A Hessenberg form `H = T^-1 A T` by elimination ([`hessenberg_elimination_kept`],
+/// [`eigenvalues_lockstep_elimination`]) kept beside the QR iteration, which destroys its
+/// own copy: `H` in the Hessenberg pattern, the multipliers of step `m` below it in column
+/// `m - 1` (EISPACK's storage), and the row swap of each step. `T = P_1 L_1 ... P_14 L_14`.
+#[derive(Clone)]
+pub(crate) struct EliminationForm {
+    h: [f64; LOCKSTEP_N * LOCKSTEP_N],
+    swaps: [u8; LOCKSTEP_N],
+}
+
+impl Default for EliminationForm {
+    fn default() -> Self {
+        EliminationForm {
+            h: [0.0; LOCKSTEP_N * LOCKSTEP_N],
+            swaps: std::array::from_fn(|i| i as u8),
+        }
+    }
+}
+
+impl EliminationForm {
+    /// Copies the Hessenberg pattern (`j >= i - 1`) of the reduced matrix, read by `e(i, j)`.
+    #[inline(always)]
+    fn keep_hessenberg(&mut self, e: impl Fn(usize, usize) -> f64) {
+        const N: usize = LOCKSTEP_N;
+        for i in 0..N {
+            for j in i.saturating_sub(1)..N {
+                self.h[i * N + j] = e(i, j);
+            }
+        }
+    }
+
+    /// A null vector of `A - shift I` (`A` the matrix before the reduction) when `shift` is
+    /// an eigenvalue to rounding: one step of inverse iteration on `H - shift I` (Gaussian
+    /// elimination with partial pivoting along the subdiagonal, `O(n^2)`) from a fixed start
+    /// with no special structure, mapped back by `T`. `None` if the result is not finite
+    /// (or `H` is zero).
+    pub(crate) fn null_vector(&self, shift: f64) -> Option<[f64; LOCKSTEP_N]> {
+        const N: usize = LOCKSTEP_N;
+        let mut u = [[0.0_f64; N]; N];
+        for (i, row) in u.iter_mut().enumerate() {
+            for j in i.saturating_sub(1)..N {
+                row[j] = self.h[i * N + j];
+            }
+            row[i] -= shift;
+        }
+        let mut x: [f64; N] = std::array::from_fn(|i| 1.0 + 0.1 * i as f64);
+        // An exactly zero pivot (shift an eigenvalue of a leading block to the last bit)
+        // becomes eps |H|, as in EISPACK's invit: the solve then still gives the null vector.
+        let tiny = f64::EPSILON * hessenberg_norm(&self.h, N);
+        for k in 0..N - 1 {
+            if u[k + 1][k].abs() > u[k][k].abs() {
+                u.swap(k, k + 1);
+                x.swap(k, k + 1);
+            }
+            if u[k][k] == 0.0 {
+                u[k][k] = tiny;
+            }
+            let f = u[k + 1][k] / u[k][k];
+            let (top, bottom) = u.split_at_mut(k + 1);
+            for (b, t) in bottom[0][k..].iter_mut().zip(&top[k][k..]) {
+                *b -= f * t;
+            }
+            x[k + 1] -= f * x[k];
+        }
+        for k in (0..N).rev() {
+            if u[k][k] == 0.0 {
+                u[k][k] = tiny;
+            }
+            let s: f64 = (k + 1..N).map(|j| u[k][j] * x[j]).sum();
+            x[k] = (x[k] - s) / u[k][k];
+        }
+        // x <- T x = P_1 L_1 (P_2 L_2 (... x)): L_m adds y_i x_m to x_i (i > m).
+        for m in (1..N - 1).rev() {
+            let xm = x[m];
+            for i in m + 1..N {
+                x[i] += self.h[i * N + m - 1] * xm;
+            }
+            x.swap(m, usize::from(self.swaps[m]));
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
     }
 }
 
@@ -652,7 +778,13 @@ enum Handoff {
 /// side: each result is bitwise that of `balance` on the matrix alone. A matrix that has
 /// converged goes on through the sweeps the others still need, unchanged: a sweep that
 /// changed nothing changes nothing when repeated, and a scale of 1 is exact.
-pub fn balance_lockstep<const L: usize>(hs: [&mut [f64]; L]) {
+///
+/// `scales[j][i]` is multiplied by the factor applied to column `i` of matrix `j`, as by
+/// [`balance_scaled`].
+pub(crate) fn balance_lockstep<const L: usize>(
+    hs: [&mut [f64]; L],
+    scales: [&mut [f64; LOCKSTEP_N]; L],
+) {
     const N: usize = LOCKSTEP_N;
     let mut g = interleave(&hs);
     let idx = |i: usize, j: usize| i * N + j;
@@ -675,6 +807,7 @@ pub fn balance_lockstep<const L: usize>(hs: [&mut [f64]; L]) {
                 if let Some(fj) = balance_scale(c[j], r[j]) {
                     converged[j] = false;
                     f[j] = fj;
+                    scales[j][i] *= fj;
                     any = true;
                 }
             }
@@ -708,12 +841,16 @@ pub fn balance_lockstep<const L: usize>(hs: [&mut [f64]; L]) {
 /// ([`QrLane`]). Each matrix sees the same floating-point operations in the same order as
 /// in a run of its own, so each result is bitwise that of [`hessenberg_elimination`] then
 /// [`hessenberg_eigenvalues_capped`] on the matrix alone (tests).
-pub fn eigenvalues_lockstep_elimination<const L: usize>(
+///
+/// `forms[j]` receives matrix `j`'s Hessenberg form and transformations, as from
+/// [`hessenberg_elimination_kept`].
+pub(crate) fn eigenvalues_lockstep_elimination<const L: usize>(
     hs: [&mut [f64]; L],
+    forms: [&mut EliminationForm; L],
     cap: usize,
 ) -> [Result<Vec<Complex64>>; L] {
     let mut g = interleave(&hs);
-    elmhes_lockstep(&mut g);
+    elmhes_lockstep(&mut g, forms);
     lockstep(&mut g, hs, cap, None)
 }
 
@@ -744,7 +881,10 @@ fn deinterleave<const L: usize>(g: &[[f64; L]], j: usize, h: &mut [f64]) {
 /// [`hessenberg_elimination`] on interleaved matrices: the same operations on each; the
 /// pivots (row and column swaps) are each matrix's own, and steps a matrix skips (a zero
 /// pivot, a zero multiplier) leave its entries untouched.
-fn elmhes_lockstep<const L: usize>(g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) {
+fn elmhes_lockstep<const L: usize>(
+    g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N],
+    mut forms: [&mut EliminationForm; L],
+) {
     const N: usize = LOCKSTEP_N;
     let idx = |i: usize, j: usize| i * N + j;
     let mut y = [[0.0_f64; L]; N];
@@ -759,6 +899,7 @@ fn elmhes_lockstep<const L: usize>(g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) 
                     piv = r;
                 }
             }
+            forms[j].swaps[m] = piv as u8;
             if piv != m {
                 for c in (m - 1)..N {
                     let t = g[idx(piv, c)][j];
@@ -781,6 +922,7 @@ fn elmhes_lockstep<const L: usize>(g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) 
                 if active[j] {
                     let yi = g[idx(i, m - 1)][j] / x[j];
                     y[i][j] = yi;
+                    forms[j].h[idx(i, m - 1)] = yi;
                     g[idx(i, m - 1)][j] = 0.0;
                     update[j] = yi != 0.0;
                     any[j] |= update[j];
@@ -814,6 +956,9 @@ fn elmhes_lockstep<const L: usize>(g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) 
             }
             g[idx(r, m)] = out;
         }
+    }
+    for (j, f) in forms.iter_mut().enumerate() {
+        f.keep_hessenberg(|r, c| g[idx(r, c)][j]);
     }
 }
 
@@ -1228,23 +1373,37 @@ pub(crate) mod tests {
             for x in mats[2][5 * 16..6 * 16].iter_mut() {
                 *x = 0.0;
             }
-            let alone: Vec<Vec<f64>> = mats
+            let alone: Vec<(Vec<f64>, [f64; 16])> = mats
                 .iter()
                 .map(|m| {
-                    let mut h = m.clone();
-                    balance(&mut h, 16);
+                    let (mut h, mut d) = (m.clone(), [1.0; 16]);
+                    balance_scaled(&mut h, &mut d);
+                    let mut plain = m.clone();
+                    balance(&mut plain, 16);
+                    assert_eq!(plain, h, "the scales are kept without changing the result");
                     h
+                        // The kept scales are those of the similarity: D^-1 A D, exactly.
+                        .iter()
+                        .enumerate()
+                        .for_each(|(k, &x)| assert_eq!(x, m[k] * d[k % 16] / d[k / 16]));
+                    (h, d)
                 })
                 .collect();
             let mut copies = mats.clone();
+            let mut scales = [[1.0; 16]; 3];
             let refs: [&mut [f64]; 3] = {
                 let mut it = copies.iter_mut();
                 std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
             };
-            balance_lockstep(refs);
-            for (a, t) in alone.iter().zip(&copies) {
-                let bits = |v: &Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let srefs: [&mut [f64; 16]; 3] = {
+                let mut it = scales.iter_mut();
+                std::array::from_fn(|_| it.next().unwrap())
+            };
+            balance_lockstep(refs, srefs);
+            for ((a, d), (t, e)) in alone.iter().zip(copies.iter().zip(&scales)) {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(a), bits(t));
+                assert_eq!(bits(d), bits(e));
             }
         }
     }
@@ -1268,21 +1427,38 @@ pub(crate) mod tests {
             if case % 3 == 2 {
                 mats[3] = mats[0].clone();
             }
-            let alone: Vec<Result<Vec<Complex64>>> = mats
+            let alone: Vec<(Result<Vec<Complex64>>, EliminationForm)> = mats
                 .iter()
                 .map(|m| {
                     let mut h = m.clone();
-                    hessenberg_elimination(&mut h, 16);
-                    hessenberg_eigenvalues_capped(&mut h, 16, cap)
+                    let mut form = EliminationForm::default();
+                    let ev = eigenvalues_kept(&mut h, &mut form);
+                    let mut plain = m.clone();
+                    hessenberg_elimination(&mut plain, 16);
+                    let want = hessenberg_eigenvalues_capped(&mut plain, 16, cap);
+                    assert_eq!(
+                        format!("{want:?}"),
+                        format!("{ev:?}"),
+                        "kept form, same roots"
+                    );
+                    (ev, form)
                 })
                 .collect();
             let mut copies = mats.clone();
+            let mut forms: [EliminationForm; 4] = Default::default();
             let refs: [&mut [f64]; 4] = {
                 let mut it = copies.iter_mut();
                 std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
             };
-            let together = eigenvalues_lockstep_elimination(refs, cap);
-            for (a, t) in alone.iter().zip(&together) {
+            let frefs: [&mut EliminationForm; 4] = {
+                let mut it = forms.iter_mut();
+                std::array::from_fn(|_| it.next().unwrap())
+            };
+            let together = eigenvalues_lockstep_elimination(refs, frefs, cap);
+            for ((a, fa), (t, ft)) in alone.iter().zip(together.iter().zip(&forms)) {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fa.h), bits(&ft.h));
+                assert_eq!(fa.swaps, ft.swaps);
                 let (a, t) = (a.as_ref().unwrap(), t.as_ref().unwrap());
                 assert_eq!(a.len(), t.len());
                 for (x, y) in a.iter().zip(t) {
@@ -1293,6 +1469,36 @@ pub(crate) mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn null_vectors_from_the_kept_form_solve_the_original_matrix() {
+        let mut next = uniform(2718);
+        let mut checked = 0;
+        for case in 0..60 {
+            let mut a: Vec<f64> = (0..256).map(|_| next()).collect();
+            if case % 4 == 1 {
+                // Zero multipliers and a skipped step.
+                for r in 2..16 {
+                    a[r * 16] = 0.0;
+                }
+            }
+            let norm = a.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let mut h = a.clone();
+            let mut form = EliminationForm::default();
+            let ev = eigenvalues_kept(&mut h, &mut form).unwrap();
+            for mu in ev.iter().filter(|z| z.im == 0.0) {
+                let x = form.null_vector(mu.re).expect("a finite null vector");
+                let xn = x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                for i in 0..16 {
+                    let ax: f64 = (0..16).map(|j| a[i * 16 + j] * x[j]).sum();
+                    let r = (ax - mu.re * x[i]).abs();
+                    assert!(r <= 1e-10 * norm * xn, "case {case}: residual {r} at {mu}");
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 60, "{checked} real eigenvalues checked");
     }
 
     #[test]
