@@ -16,6 +16,7 @@
 
 use num_complex::Complex64;
 
+use super::lanes4;
 use crate::error::{BogieError, Result};
 
 /// Iterations allowed for one eigenvalue (or pair) to deflate in an `n x n` matrix:
@@ -982,6 +983,9 @@ fn lockstep<const L: usize>(
     });
     let mut shift_total = [0.0_f64; L];
     let mut outs: [Vec<Complex64>; L] = std::array::from_fn(|_| Vec::with_capacity(N));
+    // Four lanes fill one AVX2 register: the bulge-chasing updates then run in
+    // `lanes4`'s kernels (bitwise the same arithmetic).
+    let simd = L == 4 && lanes4::available();
     let mut nn = N as isize - 1;
     let mut its = 0;
     let mut sweeps = 0;
@@ -1129,6 +1133,22 @@ fn lockstep<const L: usize>(
                 q[j] *= inv_p;
                 r[j] *= inv_p;
             }
+            let imax = if nu < k + 3 { nu } else { k + 3 };
+            if simd {
+                let reflector = lanes4::Reflector {
+                    q: std::array::from_fn(|j| q[j]),
+                    r: std::array::from_fn(|j| r[j]),
+                    x: std::array::from_fn(|j| xx[j]),
+                    y: std::array::from_fn(|j| yy[j]),
+                    z: std::array::from_fn(|j| zz[j]),
+                };
+                let g4 = (g as &mut dyn std::any::Any)
+                    .downcast_mut::<lanes4::Lanes>()
+                    .expect("four lanes");
+                lanes4::rows(g4, k, nu, k != nu - 1, &reflector);
+                lanes4::columns(g4, k, l, imax, k != nu - 1, &reflector);
+                continue;
+            }
             if k != nu - 1 {
                 for c in k..=nu {
                     let (a0, a1, a2) = (g[idx(k, c)], g[idx(k + 1, c)], g[idx(k + 2, c)]);
@@ -1153,7 +1173,6 @@ fn lockstep<const L: usize>(
                     (g[idx(k, c)], g[idx(k + 1, c)]) = (b0, b1);
                 }
             }
-            let imax = if nu < k + 3 { nu } else { k + 3 };
             for i in l..=imax {
                 if k != nu - 1 {
                     let (t0, t1, t2) = (g[idx(i, k)], g[idx(i, k + 1)], g[idx(i, k + 2)]);

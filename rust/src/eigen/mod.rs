@@ -8,6 +8,7 @@
 pub mod critical;
 mod hopf_newton;
 pub mod hqr;
+mod lanes4;
 pub mod modes;
 
 use nalgebra::allocator::Allocator;
