@@ -448,10 +448,14 @@ enum Plan {
 /// deflation test when two diagonal entries vanish.
 #[inline(always)]
 fn hessenberg_norm(h: &[f64], n: usize) -> f64 {
-    (0..n)
-        .flat_map(|i| (i.saturating_sub(1)..n).map(move |j| (i, j)))
-        .map(|(i, j)| at(h, n, i, j).abs())
-        .sum()
+    // Row by row from -0.0, as `Iterator::sum` would (the lockstep QR sums in this order).
+    let mut s = -0.0;
+    for i in 0..n {
+        for j in i.saturating_sub(1)..n {
+            s += at(h, n, i, j).abs();
+        }
+    }
+    s
 }
 
 /// The eigenvalues of the trailing 2 x 2 block `[[y, .], [., x]]` with `w` the product of
@@ -542,6 +546,14 @@ impl<'a, O: Order> QrLane<'a, O> {
         let n = order.get();
         assert_eq!(h.len(), n * n, "a row-major n x n matrix");
         let norm = hessenberg_norm(h, n);
+        Self::with_norm(h, cap, order, norm)
+    }
+
+    /// [`QrLane::new`] with the [`hessenberg_norm`] of the matrix it started from given.
+    #[inline(always)]
+    fn with_norm(h: &'a mut [f64], cap: usize, order: O, norm: f64) -> Self {
+        let n = order.get();
+        assert_eq!(h.len(), n * n, "a row-major n x n matrix");
         QrLane {
             h,
             order,
@@ -975,12 +987,15 @@ fn lockstep<const L: usize>(
 ) -> [Result<Vec<Complex64>>; L] {
     const N: usize = LOCKSTEP_N;
     let order = Fixed::<N>;
-    let norm: [f64; L] = std::array::from_fn(|j| {
-        (0..N)
-            .flat_map(|i| (i.saturating_sub(1)..N).map(move |c| (i, c)))
-            .map(|(i, c)| g[i * N + c][j].abs())
-            .sum()
-    });
+    // [`hessenberg_norm`] of every matrix, in one pass.
+    let mut norm = [-0.0_f64; L];
+    for i in 0..N {
+        for c in i.saturating_sub(1)..N {
+            for j in 0..L {
+                norm[j] += g[i * N + c][j].abs();
+            }
+        }
+    }
     let mut shift_total = [0.0_f64; L];
     let mut outs: [Vec<Complex64>; L] = std::array::from_fn(|_| Vec::with_capacity(N));
     // Four lanes fill one AVX2 register: the bulge-chasing updates then run in
@@ -1083,6 +1098,21 @@ fn lockstep<const L: usize>(
             if k == m + 1 && part_at == Some(sweeps) {
                 break 'lockstep Handoff::Step(l, m, k, pqr);
             }
+            if simd {
+                let g4 = (g as &mut dyn std::any::Any)
+                    .downcast_mut::<lanes4::Lanes>()
+                    .expect("four lanes");
+                let four = std::array::from_fn(|j| pqr[j]);
+                let reflector = match lanes4::step_reflector(g4, k, m, l, nu, &four) {
+                    lanes4::Step::Skip => continue,
+                    lanes4::Step::Part => break 'lockstep Handoff::Step(l, m, k, pqr),
+                    lanes4::Step::Apply(f) => f,
+                };
+                let imax = if nu < k + 3 { nu } else { k + 3 };
+                lanes4::rows(g4, k, nu, k != nu - 1, &reflector);
+                lanes4::columns(g4, k, l, imax, k != nu - 1, &reflector);
+                continue;
+            }
             let (mut p, mut q, mut r) = ([0.0; L], [0.0; L], [0.0; L]);
             let mut xk = [0.0; L];
             for j in 0..L {
@@ -1134,21 +1164,6 @@ fn lockstep<const L: usize>(
                 r[j] *= inv_p;
             }
             let imax = if nu < k + 3 { nu } else { k + 3 };
-            if simd {
-                let reflector = lanes4::Reflector {
-                    q: std::array::from_fn(|j| q[j]),
-                    r: std::array::from_fn(|j| r[j]),
-                    x: std::array::from_fn(|j| xx[j]),
-                    y: std::array::from_fn(|j| yy[j]),
-                    z: std::array::from_fn(|j| zz[j]),
-                };
-                let g4 = (g as &mut dyn std::any::Any)
-                    .downcast_mut::<lanes4::Lanes>()
-                    .expect("four lanes");
-                lanes4::rows(g4, k, nu, k != nu - 1, &reflector);
-                lanes4::columns(g4, k, l, imax, k != nu - 1, &reflector);
-                continue;
-            }
             if k != nu - 1 {
                 for c in k..=nu {
                     let (a0, a1, a2) = (g[idx(k, c)], g[idx(k + 1, c)], g[idx(k + 2, c)]);
@@ -1203,8 +1218,7 @@ fn lockstep<const L: usize>(
     std::array::from_fn(|j| {
         let h = hs.next().expect("L matrices");
         deinterleave(&g[..], j, h);
-        let mut lane = QrLane::new(h, cap, order);
-        lane.norm = norm[j];
+        let mut lane = QrLane::with_norm(h, cap, order, norm[j]);
         lane.shift_total = shift_total[j];
         lane.nn = nn;
         lane.its = its;

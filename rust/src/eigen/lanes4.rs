@@ -39,12 +39,100 @@ pub(crate) struct Reflector {
     pub z: [f64; 4],
 }
 
+/// What one step of the sweep does, from [`step_reflector`].
+pub(crate) enum Step {
+    /// No reflector in any matrix (all `s = 0`): the step is skipped.
+    Skip,
+    /// Some matrices have a reflector and some not: the lanes part here.
+    Part,
+    /// Every matrix has one; `g[k, k-1]` is already updated.
+    Apply(Reflector),
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Lanes, Reflector};
+    use super::{Lanes, Reflector, Step};
     use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_storeu_pd, _mm256_sub_pd,
+        __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd, _mm256_cmp_pd,
+        _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd,
+        _mm256_set1_pd, _mm256_setzero_pd, _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd,
+        _mm256_xor_pd, _CMP_EQ_OQ, _CMP_NEQ_UQ,
     };
+
+    fn lanes(v: __m256d) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        // SAFETY: `out` is four contiguous f64; unaligned store.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) };
+        out
+    }
+
+    /// The reflector of step `k` of the sweep from row `m` on the active block `l..=nu`:
+    /// `hqr::lockstep`'s per-matrix arithmetic on all four at once.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn step_reflector(
+        g: &mut Lanes,
+        k: usize,
+        m: usize,
+        l: usize,
+        nu: usize,
+        pqr: &[(f64, f64, f64); 4],
+    ) -> Step {
+        let sign = _mm256_set1_pd(-0.0);
+        let (mut p, mut q, mut r, xk);
+        if k == m {
+            p = splat(&pqr.map(|t| t.0));
+            q = splat(&pqr.map(|t| t.1));
+            r = splat(&pqr.map(|t| t.2));
+            xk = _mm256_setzero_pd();
+        } else {
+            p = load(g, k * 16 + k - 1);
+            q = load(g, (k + 1) * 16 + k - 1);
+            r = if k != nu - 1 {
+                load(g, (k + 2) * 16 + k - 1)
+            } else {
+                _mm256_setzero_pd()
+            };
+            let abs = |v| _mm256_andnot_pd(sign, v);
+            xk = _mm256_add_pd(_mm256_add_pd(abs(p), abs(q)), abs(r));
+            // Where xk != 0 (NaN included, as `!=`), divide by it.
+            let scaled = _mm256_cmp_pd::<_CMP_NEQ_UQ>(xk, _mm256_setzero_pd());
+            p = _mm256_blendv_pd(p, _mm256_div_pd(p, xk), scaled);
+            q = _mm256_blendv_pd(q, _mm256_div_pd(q, xk), scaled);
+            r = _mm256_blendv_pd(r, _mm256_div_pd(r, xk), scaled);
+        }
+        let norm = _mm256_sqrt_pd(_mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(p, p), _mm256_mul_pd(q, q)),
+            _mm256_mul_pd(r, r),
+        ));
+        // copysign(norm, p)
+        let s = _mm256_or_pd(_mm256_andnot_pd(sign, norm), _mm256_and_pd(sign, p));
+        let zero = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(s, _mm256_setzero_pd()));
+        if zero == 0b1111 {
+            return Step::Skip;
+        }
+        if zero != 0 {
+            return Step::Part;
+        }
+        let sub = k * 16 + k - 1;
+        if k == m {
+            if l != m {
+                let v = load(g, sub);
+                store(g, sub, _mm256_xor_pd(v, sign));
+            }
+        } else {
+            store(g, sub, _mm256_mul_pd(_mm256_xor_pd(s, sign), xk));
+        }
+        p = _mm256_add_pd(p, s);
+        let one = _mm256_set1_pd(1.0);
+        let (inv_s, inv_p) = (_mm256_div_pd(one, s), _mm256_div_pd(one, p));
+        Step::Apply(Reflector {
+            x: lanes(_mm256_mul_pd(p, inv_s)),
+            y: lanes(_mm256_mul_pd(q, inv_s)),
+            z: lanes(_mm256_mul_pd(r, inv_s)),
+            q: lanes(_mm256_mul_pd(q, inv_p)),
+            r: lanes(_mm256_mul_pd(r, inv_p)),
+        })
+    }
 
     #[inline(always)]
     fn load(g: &Lanes, i: usize) -> __m256d {
@@ -134,6 +222,29 @@ mod avx2 {
     }
 }
 
+/// The reflector of step `k` with AVX2 (and `g[k, k-1]` updated when it applies). Call
+/// only where [`available`] is true.
+pub(crate) fn step_reflector(
+    g: &mut Lanes,
+    k: usize,
+    m: usize,
+    l: usize,
+    nu: usize,
+    pqr: &[(f64, f64, f64); 4],
+) -> Step {
+    #[cfg(target_arch = "x86_64")]
+    {
+        assert!(available(), "AVX2 kernels on a processor without AVX2");
+        // SAFETY: the processor supports AVX2 (asserted just above).
+        unsafe { avx2::step_reflector(g, k, m, l, nu, pqr) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (g, k, m, l, nu, pqr);
+        unreachable!("AVX2 kernels off x86-64");
+    }
+}
+
 /// The row update of one step with AVX2. Call only where [`available`] is true.
 pub(crate) fn rows(g: &mut Lanes, k: usize, nu: usize, three: bool, f: &Reflector) {
     #[cfg(target_arch = "x86_64")]
@@ -207,6 +318,80 @@ mod tests {
                     let pp = f.x[j] * t0 + f.y[j] * t1;
                     g[i * 16 + k + 1][j] = t1 - pp * f.q[j];
                     g[i * 16 + k][j] = t0 - pp;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_reflector_is_bitwise_the_portable_one() {
+        if !available() {
+            return;
+        }
+        let mut next = crate::eigen::hqr::tests::uniform(2929);
+        for case in 0..300_usize {
+            let mut g: Lanes = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+            let (m, l) = (case % 10, (case % 10).saturating_sub(case % 3));
+            let k = m + case % 4;
+            let nu = (k + 1 + case % 2).min(15);
+            let pqr: [(f64, f64, f64); 4] = std::array::from_fn(|_| (next(), next(), next()));
+            // Lane 1 of some cases has a vanishing column: s = 0 there only.
+            if case % 5 == 0 && k != m {
+                for row in k..(k + 3).min(16) {
+                    g[row * 16 + k - 1][1] = 0.0;
+                }
+            }
+            let before = g;
+            let got = step_reflector(&mut g, k, m, l, nu, &pqr);
+            let mut want = Vec::new();
+            for j in 0..4 {
+                let (mut p, mut q, mut r, mut xk) = (pqr[j].0, pqr[j].1, pqr[j].2, 0.0);
+                if k != m {
+                    p = before[k * 16 + k - 1][j];
+                    q = before[(k + 1) * 16 + k - 1][j];
+                    r = if k != nu - 1 {
+                        before[(k + 2) * 16 + k - 1][j]
+                    } else {
+                        0.0
+                    };
+                    xk = p.abs() + q.abs() + r.abs();
+                    if xk != 0.0 {
+                        p /= xk;
+                        q /= xk;
+                        r /= xk;
+                    }
+                }
+                let s = (p * p + q * q + r * r).sqrt().copysign(p);
+                // g[k, k-1] afterwards (untouched when k = m = l).
+                let sub = match (k == m, l != m) {
+                    (true, true) => -before[k * 16 + k - 1][j],
+                    (true, false) => before[(k * 16 + k).saturating_sub(1)][j],
+                    (false, _) => -s * xk,
+                };
+                p += s;
+                let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
+                want.push((
+                    s,
+                    sub,
+                    [p * inv_s, q * inv_s, r * inv_s, q * inv_p, r * inv_p],
+                ));
+            }
+            let zeros = want.iter().filter(|w| w.0 == 0.0).count();
+            match got {
+                Step::Skip => assert_eq!(zeros, 4, "case {case}"),
+                Step::Part => assert!(zeros > 0 && zeros < 4, "case {case}"),
+                Step::Apply(f) => {
+                    assert_eq!(zeros, 0, "case {case}");
+                    for (j, (_, sub, c)) in want.iter().enumerate() {
+                        let have = [f.x[j], f.y[j], f.z[j], f.q[j], f.r[j]];
+                        for (a, b) in have.iter().zip(c) {
+                            assert_eq!(a.to_bits(), b.to_bits(), "case {case} lane {j}");
+                        }
+                        if k > 0 {
+                            let now = g[k * 16 + k - 1][j];
+                            assert_eq!(now.to_bits(), sub.to_bits(), "case {case}");
+                        }
+                    }
                 }
             }
         }
