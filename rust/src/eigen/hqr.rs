@@ -976,9 +976,15 @@ fn elmhes_lockstep<const L: usize>(
 }
 
 /// The lockstep QR iteration on the interleaved Hessenberg matrices `g`; `hs` receives each
-/// matrix where they part. `part_at = Some(i)` makes them part before the second step of
-/// sweep `i` (tests: that hand-over is otherwise rare, a reflector vanishing in some
-/// matrices only).
+/// matrix where it leaves.
+///
+/// At a decision the lanes do not all take the same way, the larger group goes on in
+/// lockstep (a lone lane does not) and the others leave: each goes on alone from exactly
+/// where it stood ([`QrLane`]). A lane that has left keeps being computed on in `g` (the
+/// arithmetic is lane by lane) but nothing reads it any more. `part_at = Some(i)` makes
+/// every lane leave before the second step of sweep `i` (tests: that hand-over is
+/// otherwise rare, a reflector vanishing in some matrices only).
+#[inline(always)]
 fn lockstep<const L: usize>(
     g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N],
     hs: [&mut [f64]; L],
@@ -986,7 +992,6 @@ fn lockstep<const L: usize>(
     part_at: Option<usize>,
 ) -> [Result<Vec<Complex64>>; L] {
     const N: usize = LOCKSTEP_N;
-    let order = Fixed::<N>;
     // [`hessenberg_norm`] of every matrix, in one pass.
     let mut norm = [-0.0_f64; L];
     for i in 0..N {
@@ -996,69 +1001,75 @@ fn lockstep<const L: usize>(
             }
         }
     }
-    let mut shift_total = [0.0_f64; L];
-    let mut outs: [Vec<Complex64>; L] = std::array::from_fn(|_| Vec::with_capacity(N));
+    let mut lanes = Lanes {
+        hs: hs.map(Some),
+        outs: std::array::from_fn(|_| Vec::with_capacity(N)),
+        results: std::array::from_fn(|_| None),
+        shift_total: [0.0_f64; L],
+        norm,
+        nn: N as isize - 1,
+        its: 0,
+        cap,
+        active: ((1u16 << L) - 1) as u8,
+    };
     // Four lanes fill one AVX2 register: the bulge-chasing updates then run in
     // `lanes4`'s kernels (bitwise the same arithmetic).
     let simd = L == 4 && lanes4::available();
-    let mut nn = N as isize - 1;
-    let mut its = 0;
     let mut sweeps = 0;
     let idx = |i: usize, j: usize| i * N + j;
-    let handoff = 'lockstep: loop {
-        if nn < 0 {
-            let mut done = outs.into_iter();
-            return std::array::from_fn(|_| Ok(done.next().expect("L results")));
+    'lockstep: while lanes.active != 0 {
+        if lanes.nn < 0 {
+            for j in 0..L {
+                if lanes.active >> j & 1 == 1 {
+                    lanes.results[j] = Some(Ok(std::mem::take(&mut lanes.outs[j])));
+                }
+            }
+            break;
         }
-        let nu = nn as usize;
-        // Deflation: the first negligible subdiagonal entry from the bottom, the same in
-        // every matrix.
+        let nu = lanes.nn as usize;
+        // Deflation: the first negligible subdiagonal entry from the bottom.
         let mut l = nu;
         while l >= 1 {
-            let small = (0..L)
-                .filter(|&j| negligible(|a, b| g[idx(a, b)][j], l, norm[j]))
-                .count();
-            if small == L {
-                for j in 0..L {
-                    g[idx(l, l - 1)][j] = 0.0;
+            let small = mask::<L>(|j| negligible(|a, b| g[idx(a, b)][j], l, norm[j]));
+            match lanes.split(small, g, &Handoff::Plan) {
+                None => continue 'lockstep,
+                Some(true) => {
+                    for j in 0..L {
+                        g[idx(l, l - 1)][j] = 0.0;
+                    }
+                    break;
                 }
-                break;
+                Some(false) => l -= 1,
             }
-            if small > 0 {
-                break 'lockstep Handoff::Plan;
-            }
-            l -= 1;
         }
         let x: [f64; L] = std::array::from_fn(|j| g[idx(nu, nu)][j]);
         if l == nu {
-            for j in 0..L {
-                outs[j].push(Complex64::new(x[j] + shift_total[j], 0.0));
-            }
-            nn -= 1;
-            its = 0;
+            lanes.each(|j, out, shift| out.push(Complex64::new(x[j] + shift, 0.0)));
+            lanes.nn -= 1;
+            lanes.its = 0;
             continue;
         }
         let y: [f64; L] = std::array::from_fn(|j| g[idx(nu - 1, nu - 1)][j]);
         let w: [f64; L] = std::array::from_fn(|j| g[idx(nu, nu - 1)][j] * g[idx(nu - 1, nu)][j]);
         if l == nu - 1 {
-            for j in 0..L {
-                outs[j].extend(block_roots(x[j], y[j], w[j], shift_total[j]));
-            }
-            nn -= 2;
-            its = 0;
+            lanes.each(|j, out, shift| out.extend(block_roots(x[j], y[j], w[j], shift)));
+            lanes.nn -= 2;
+            lanes.its = 0;
             continue;
         }
-        if its == cap {
-            break 'lockstep Handoff::Plan; // each lane reports the cap itself
+        if lanes.its == cap {
+            // Each lane reports the cap itself.
+            lanes.leave(lanes.active, g, &Handoff::Plan);
+            break;
         }
         let mut xyw = [(0.0, 0.0, 0.0); MAX_LANES];
         for j in 0..L {
             xyw[j] = (x[j], y[j], w[j]);
         }
-        if its > 0 && its % 10 == 0 {
-            let bottom = (its / 10) % 2 == 1;
+        if lanes.its > 0 && lanes.its % 10 == 0 {
+            let bottom = (lanes.its / 10) % 2 == 1;
             for j in 0..L {
-                shift_total[j] += x[j];
+                lanes.shift_total[j] += x[j];
                 for i in 0..=nu {
                     g[idx(i, i)][j] -= x[j];
                 }
@@ -1067,20 +1078,16 @@ fn lockstep<const L: usize>(
                 *t = exceptional_shift(|a, b| g[idx(a, b)][j], l, nu, bottom);
             }
         }
-        its += 1;
-        // Where the sweep starts: the same row in every matrix.
+        lanes.its += 1;
+        // Where the sweep starts.
         let mut m = nu - 2;
         while m > l {
-            let start = (0..L)
-                .filter(|&j| sweep_can_start(|a, b| g[idx(a, b)][j], m, xyw[j]))
-                .count();
-            if start == L {
-                break;
+            let start = mask::<L>(|j| sweep_can_start(|a, b| g[idx(a, b)][j], m, xyw[j]));
+            match lanes.split(start, g, &Handoff::Setup(l, xyw)) {
+                None => continue 'lockstep,
+                Some(true) => break,
+                Some(false) => m -= 1,
             }
-            if start > 0 {
-                break 'lockstep Handoff::Setup(l, xyw);
-            }
-            m -= 1;
         }
         let mut pqr = [(0.0, 0.0, 0.0); MAX_LANES];
         for (j, t) in pqr.iter_mut().enumerate().take(L) {
@@ -1096,21 +1103,29 @@ fn lockstep<const L: usize>(
         sweeps += 1;
         for k in m..nu {
             if k == m + 1 && part_at == Some(sweeps) {
-                break 'lockstep Handoff::Step(l, m, k, pqr);
+                lanes.leave(lanes.active, g, &Handoff::Step(l, m, k, pqr));
+                break 'lockstep;
             }
+            let imax = if nu < k + 3 { nu } else { k + 3 };
             if simd {
                 let g4 = (g as &mut dyn std::any::Any)
                     .downcast_mut::<lanes4::Lanes>()
                     .expect("four lanes");
                 let four = std::array::from_fn(|j| pqr[j]);
-                let reflector = match lanes4::step_reflector(g4, k, m, l, nu, &four) {
-                    lanes4::Step::Skip => continue,
-                    lanes4::Step::Part => break 'lockstep Handoff::Step(l, m, k, pqr),
-                    lanes4::Step::Apply(f) => f,
-                };
-                let imax = if nu < k + 3 { nu } else { k + 3 };
-                lanes4::rows(g4, k, nu, k != nu - 1, &reflector);
-                lanes4::columns(g4, k, l, imax, k != nu - 1, &reflector);
+                let step = lanes4::step_reflector(g4, k, m, l, nu, &four);
+                match lanes.split(step.zero, g, &Handoff::Step(l, m, k, pqr)) {
+                    None => continue 'lockstep,
+                    Some(true) => continue, // no reflector in the lanes going on
+                    Some(false) => {}
+                }
+                let g4 = (g as &mut dyn std::any::Any)
+                    .downcast_mut::<lanes4::Lanes>()
+                    .expect("four lanes");
+                if let Some(sub) = step.sub {
+                    g4[idx(k, k - 1)] = sub;
+                }
+                lanes4::rows(g4, k, nu, k != nu - 1, &step.f);
+                lanes4::columns(g4, k, l, imax, k != nu - 1, &step.f);
                 continue;
             }
             let (mut p, mut q, mut r) = ([0.0; L], [0.0; L], [0.0; L]);
@@ -1139,12 +1154,10 @@ fn lockstep<const L: usize>(
                     .sqrt()
                     .copysign(p[j])
             });
-            let zero = s.iter().filter(|&&x| x == 0.0).count();
-            if zero == L {
-                continue; // no reflector in any matrix
-            }
-            if zero > 0 {
-                break 'lockstep Handoff::Step(l, m, k, pqr);
+            match lanes.split(mask::<L>(|j| s[j] == 0.0), g, &Handoff::Step(l, m, k, pqr)) {
+                None => continue 'lockstep,
+                Some(true) => continue, // no reflector in the lanes going on
+                Some(false) => {}
             }
             let (mut xx, mut yy, mut zz) = ([0.0; L], [0.0; L], [0.0; L]);
             for j in 0..L {
@@ -1163,7 +1176,6 @@ fn lockstep<const L: usize>(
                 q[j] *= inv_p;
                 r[j] *= inv_p;
             }
-            let imax = if nu < k + 3 { nu } else { k + 3 };
             if k != nu - 1 {
                 for c in k..=nu {
                     let (a0, a1, a2) = (g[idx(k, c)], g[idx(k + 1, c)], g[idx(k + 2, c)]);
@@ -1211,32 +1223,102 @@ fn lockstep<const L: usize>(
                 }
             }
         }
-    };
-    // The matrices part: each goes on alone from where it stood.
-    let mut outs = outs.into_iter();
-    let mut hs = hs.into_iter();
-    std::array::from_fn(|j| {
-        let h = hs.next().expect("L matrices");
-        deinterleave(&g[..], j, h);
-        let mut lane = QrLane::with_norm(h, cap, order, norm[j]);
-        lane.shift_total = shift_total[j];
-        lane.nn = nn;
-        lane.its = its;
-        lane.out = outs.next().expect("L results");
-        match &handoff {
-            Handoff::Plan => {}
-            Handoff::Setup(l, xyw) => {
-                let (x, y, w) = xyw[j];
-                lane.setup_sweep(*l, x, y, w);
-            }
-            Handoff::Step(l, m, k, pqr) => {
-                (lane.p, lane.q, lane.r) = pqr[j];
-                (lane.l, lane.m, lane.nu, lane.k) = (*l, *m, nn as usize, *k);
-                lane.sweeping = true;
+    }
+    lanes.results.map(|r| r.expect("every lane has finished"))
+}
+
+/// The lanes of `[0, L)` for which `f` holds, as a bit mask.
+#[inline(always)]
+fn mask<const L: usize>(f: impl Fn(usize) -> bool) -> u8 {
+    (0..L).fold(0, |m, j| m | (u8::from(f(j)) << j))
+}
+
+/// The state of the lockstep QR iteration that every lane shares, and each lane's own.
+struct Lanes<'a, const L: usize> {
+    /// Each lane's matrix, until the lane leaves.
+    hs: [Option<&'a mut [f64]>; L],
+    /// The eigenvalues found so far, lane by lane.
+    outs: [Vec<Complex64>; L],
+    /// The results of the lanes that have finished.
+    results: [Option<Result<Vec<Complex64>>>; L],
+    shift_total: [f64; L],
+    norm: [f64; L],
+    nn: isize,
+    its: usize,
+    cap: usize,
+    /// Bit `j`: lane `j` is still in lockstep.
+    active: u8,
+}
+
+impl<const L: usize> Lanes<'_, L> {
+    /// Appends to every active lane's eigenvalues (`f(j, out, shift_total)`).
+    #[inline(always)]
+    fn each(&mut self, mut f: impl FnMut(usize, &mut Vec<Complex64>, f64)) {
+        for j in 0..L {
+            if self.active >> j & 1 == 1 {
+                f(j, &mut self.outs[j], self.shift_total[j]);
             }
         }
-        lane.finish()
-    })
+    }
+
+    /// A decision where the active lanes in `yes` take one way and the others the other:
+    /// the larger group goes on (`yes` on a tie), the rest leave at `at`. `Some(way)` for
+    /// the lanes going on, `None` when none is left in lockstep (a lone lane leaves too).
+    #[inline(always)]
+    fn split(
+        &mut self,
+        yes: u8,
+        g: &[[f64; L]; LOCKSTEP_N * LOCKSTEP_N],
+        at: &Handoff,
+    ) -> Option<bool> {
+        let yes = yes & self.active;
+        let no = self.active & !yes;
+        if no == 0 {
+            return Some(true);
+        }
+        if yes == 0 {
+            return Some(false);
+        }
+        let way = yes.count_ones() >= no.count_ones();
+        let (stay, leave) = if way { (yes, no) } else { (no, yes) };
+        self.leave(leave, g, at);
+        if stay.count_ones() < 2 {
+            self.leave(stay, g, at);
+            return None;
+        }
+        Some(way)
+    }
+
+    /// The lanes in `which` leave at `at` and finish alone.
+    #[inline(always)]
+    fn leave(&mut self, which: u8, g: &[[f64; L]; LOCKSTEP_N * LOCKSTEP_N], at: &Handoff) {
+        for j in 0..L {
+            if which >> j & 1 == 0 {
+                continue;
+            }
+            let h = self.hs[j].take().expect("a lane leaves once");
+            deinterleave(&g[..], j, h);
+            let mut lane = QrLane::with_norm(h, self.cap, Fixed::<LOCKSTEP_N>, self.norm[j]);
+            lane.shift_total = self.shift_total[j];
+            lane.nn = self.nn;
+            lane.its = self.its;
+            lane.out = std::mem::take(&mut self.outs[j]);
+            match at {
+                Handoff::Plan => {}
+                Handoff::Setup(l, xyw) => {
+                    let (x, y, w) = xyw[j];
+                    lane.setup_sweep(*l, x, y, w);
+                }
+                Handoff::Step(l, m, k, pqr) => {
+                    (lane.p, lane.q, lane.r) = pqr[j];
+                    (lane.l, lane.m, lane.nu, lane.k) = (*l, *m, self.nn as usize, *k);
+                    lane.sweeping = true;
+                }
+            }
+            self.results[j] = Some(lane.finish());
+        }
+        self.active &= !which;
+    }
 }
 
 /// All eigenvalues of a row-major `n x n` real matrix (unsorted); the input is consumed.
@@ -1376,8 +1458,19 @@ pub(crate) mod tests {
             check_lockstep([a.clone(), near.clone()], cap);
             check_lockstep([a.clone()], cap);
             check_lockstep([a.clone(), near.clone(), random_hessenberg(&mut next)], cap);
-            check_lockstep([near.clone(), a.clone(), near, a], cap);
+            check_lockstep([near.clone(), a.clone(), near.clone(), a.clone()], cap);
+            // One lane leaves and three go on together; two pairs; a lone lane left.
+            let b = random_hessenberg(&mut next);
+            check_lockstep([a.clone(), a.clone(), b.clone(), a.clone()], cap);
+            check_lockstep([a.clone(), b.clone(), a.clone(), b.clone()], cap);
+            check_lockstep([a.clone(), near.clone(), near.clone(), b.clone()], cap);
+            check_lockstep([a.clone(), a.clone(), near, b], cap);
         }
+        // The cap hit by three lanes going on together after the fourth left.
+        let cyclic16 = cyclic(16);
+        let other = random_hessenberg(&mut next);
+        let three = [cyclic16.clone(), cyclic16.clone(), other, cyclic16];
+        assert!(check_lockstep(three, 5) >= 3);
         // Exceptional shifts (a cyclic permutation) in lockstep, and the cap hit by both.
         let cyclic16 = cyclic(16);
         let mut scaled = cyclic16.clone();

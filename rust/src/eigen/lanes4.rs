@@ -39,14 +39,14 @@ pub(crate) struct Reflector {
     pub z: [f64; 4],
 }
 
-/// What one step of the sweep does, from [`step_reflector`].
-pub(crate) enum Step {
-    /// No reflector in any matrix (all `s = 0`): the step is skipped.
-    Skip,
-    /// Some matrices have a reflector and some not: the lanes part here.
-    Part,
-    /// Every matrix has one; `g[k, k-1]` is already updated.
-    Apply(Reflector),
+/// The reflector of one step of the sweep for the four matrices, from [`step_reflector`].
+pub(crate) struct Step {
+    /// Bit `j` set: matrix `j` has no reflector here (`s = 0`), its step is skipped.
+    pub zero: u8,
+    /// The reflector (meaningful in the matrices that have one).
+    pub f: Reflector,
+    /// The new `g[k, k-1]` when the step is applied, `None` when it stays (`k = m = l`).
+    pub sub: Option<[f64; 4]>,
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -70,7 +70,7 @@ mod avx2 {
     /// `hqr::lockstep`'s per-matrix arithmetic on all four at once.
     #[target_feature(enable = "avx2")]
     pub(super) fn step_reflector(
-        g: &mut Lanes,
+        g: &Lanes,
         k: usize,
         m: usize,
         l: usize,
@@ -106,32 +106,26 @@ mod avx2 {
         ));
         // copysign(norm, p)
         let s = _mm256_or_pd(_mm256_andnot_pd(sign, norm), _mm256_and_pd(sign, p));
-        let zero = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(s, _mm256_setzero_pd()));
-        if zero == 0b1111 {
-            return Step::Skip;
-        }
-        if zero != 0 {
-            return Step::Part;
-        }
-        let sub = k * 16 + k - 1;
-        if k == m {
-            if l != m {
-                let v = load(g, sub);
-                store(g, sub, _mm256_xor_pd(v, sign));
-            }
+        let zero = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(s, _mm256_setzero_pd())) as u8;
+        let sub = if k == m {
+            (l != m).then(|| lanes(_mm256_xor_pd(load(g, k * 16 + k - 1), sign)))
         } else {
-            store(g, sub, _mm256_mul_pd(_mm256_xor_pd(s, sign), xk));
-        }
+            Some(lanes(_mm256_mul_pd(_mm256_xor_pd(s, sign), xk)))
+        };
         p = _mm256_add_pd(p, s);
         let one = _mm256_set1_pd(1.0);
         let (inv_s, inv_p) = (_mm256_div_pd(one, s), _mm256_div_pd(one, p));
-        Step::Apply(Reflector {
-            x: lanes(_mm256_mul_pd(p, inv_s)),
-            y: lanes(_mm256_mul_pd(q, inv_s)),
-            z: lanes(_mm256_mul_pd(r, inv_s)),
-            q: lanes(_mm256_mul_pd(q, inv_p)),
-            r: lanes(_mm256_mul_pd(r, inv_p)),
-        })
+        Step {
+            zero,
+            f: Reflector {
+                x: lanes(_mm256_mul_pd(p, inv_s)),
+                y: lanes(_mm256_mul_pd(q, inv_s)),
+                z: lanes(_mm256_mul_pd(r, inv_s)),
+                q: lanes(_mm256_mul_pd(q, inv_p)),
+                r: lanes(_mm256_mul_pd(r, inv_p)),
+            },
+            sub,
+        }
     }
 
     #[inline(always)]
@@ -222,10 +216,9 @@ mod avx2 {
     }
 }
 
-/// The reflector of step `k` with AVX2 (and `g[k, k-1]` updated when it applies). Call
-/// only where [`available`] is true.
+/// The reflector of step `k` with AVX2. Call only where [`available`] is true.
 pub(crate) fn step_reflector(
-    g: &mut Lanes,
+    g: &Lanes,
     k: usize,
     m: usize,
     l: usize,
@@ -342,7 +335,7 @@ mod tests {
                 }
             }
             let before = g;
-            let got = step_reflector(&mut g, k, m, l, nu, &pqr);
+            let got = step_reflector(&g, k, m, l, nu, &pqr);
             let mut want = Vec::new();
             for j in 0..4 {
                 let (mut p, mut q, mut r, mut xk) = (pqr[j].0, pqr[j].1, pqr[j].2, 0.0);
@@ -376,23 +369,20 @@ mod tests {
                     [p * inv_s, q * inv_s, r * inv_s, q * inv_p, r * inv_p],
                 ));
             }
-            let zeros = want.iter().filter(|w| w.0 == 0.0).count();
-            match got {
-                Step::Skip => assert_eq!(zeros, 4, "case {case}"),
-                Step::Part => assert!(zeros > 0 && zeros < 4, "case {case}"),
-                Step::Apply(f) => {
-                    assert_eq!(zeros, 0, "case {case}");
-                    for (j, (_, sub, c)) in want.iter().enumerate() {
-                        let have = [f.x[j], f.y[j], f.z[j], f.q[j], f.r[j]];
-                        for (a, b) in have.iter().zip(c) {
-                            assert_eq!(a.to_bits(), b.to_bits(), "case {case} lane {j}");
-                        }
-                        if k > 0 {
-                            let now = g[k * 16 + k - 1][j];
-                            assert_eq!(now.to_bits(), sub.to_bits(), "case {case}");
-                        }
-                    }
+            for (j, (s, sub, c)) in want.iter().enumerate() {
+                assert_eq!(got.zero >> j & 1 == 1, *s == 0.0, "case {case} lane {j}");
+                if *s == 0.0 {
+                    continue;
                 }
+                let f = &got.f;
+                let have = [f.x[j], f.y[j], f.z[j], f.q[j], f.r[j]];
+                for (a, b) in have.iter().zip(c) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "case {case} lane {j}");
+                }
+                let now = got
+                    .sub
+                    .map_or(before[(k * 16 + k).saturating_sub(1)][j], |v| v[j]);
+                assert_eq!(now.to_bits(), sub.to_bits(), "case {case}");
             }
         }
     }
