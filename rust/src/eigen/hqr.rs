@@ -102,9 +102,12 @@ fn balance_g(a: &mut [f64], mut scale: Option<&mut [f64; LOCKSTEP_N]>, order: im
                 if let Some(d) = scale.as_deref_mut() {
                     d[i] *= f;
                 }
+                // f is a power of two in [1e-300, 1e300]: 1/f is exact, and so is x / f =
+                // x * (1/f) (a multiplication instead of a division).
+                let inv = 1.0 / f;
                 for j in 0..n {
                     a[j * n + i] *= f;
-                    a[i * n + j] /= f;
+                    a[i * n + j] *= inv;
                 }
             }
         }
@@ -825,10 +828,11 @@ pub(crate) fn balance_lockstep<const L: usize>(
                 }
             }
             if any {
+                let inv: [f64; L] = std::array::from_fn(|j| 1.0 / f[j]); // exact, as in `balance`
                 for k in 0..N {
                     for j in 0..L {
                         g[idx(k, i)][j] *= f[j];
-                        g[idx(i, k)][j] /= f[j];
+                        g[idx(i, k)][j] *= inv[j];
                     }
                 }
             }
