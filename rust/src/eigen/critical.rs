@@ -960,7 +960,7 @@ fn fast_hopf(
         .and_then(|s| s.kernel(u))
         .or_else(|| hopf_newton::pencil_kernel(sm, u))?;
     let w2 = hopf_newton::omega_squared(sm, u, &z)?;
-    let scale = sm.at(v).amax().max(1.0);
+    let scale = abs_max(sm.at(v).as_slice()).max(1.0); // = amax(), in four chains
     hopf_newton::newton_quadratic(sm, v, w2.sqrt(), lo, hi, scale)
 }
 

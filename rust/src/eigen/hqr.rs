@@ -360,14 +360,16 @@ impl EliminationForm {
         let mut x: [f64; N] = std::array::from_fn(|i| 1.0 + 0.1 * i as f64);
         // An exactly zero pivot (shift an eigenvalue of a leading block to the last bit)
         // becomes eps |H|, as in EISPACK's invit: the solve then still gives the null vector.
-        let tiny = f64::EPSILON * hessenberg_norm(&self.h, N);
+        let tiny = || f64::EPSILON * hessenberg_norm(&self.h, N);
         for k in 0..N - 1 {
             if u[k + 1][k].abs() > u[k][k].abs() {
-                u.swap(k, k + 1);
+                // Both rows are zero left of column k.
+                let (top, bottom) = u.split_at_mut(k + 1);
+                top[k][k..].swap_with_slice(&mut bottom[0][k..]);
                 x.swap(k, k + 1);
             }
             if u[k][k] == 0.0 {
-                u[k][k] = tiny;
+                u[k][k] = tiny();
             }
             let f = u[k + 1][k] / u[k][k];
             let (top, bottom) = u.split_at_mut(k + 1);
@@ -376,12 +378,22 @@ impl EliminationForm {
             }
             x[k + 1] -= f * x[k];
         }
+        if u[N - 1][N - 1] == 0.0 {
+            u[N - 1][N - 1] = tiny();
+        }
+        // Back substitution with the pivots' reciprocals (independent of one another), and
+        // the term of the newest x[k + 1] added last, so that the rest of each sum does not
+        // wait for it.
+        let inv: [f64; N] = std::array::from_fn(|k| 1.0 / u[k][k]);
         for k in (0..N).rev() {
-            if u[k][k] == 0.0 {
-                u[k][k] = tiny;
+            let mut s = 0.0;
+            for j in (k + 2..N).rev() {
+                s += u[k][j] * x[j];
             }
-            let s: f64 = (k + 1..N).map(|j| u[k][j] * x[j]).sum();
-            x[k] = (x[k] - s) / u[k][k];
+            if k + 1 < N {
+                s += u[k][k + 1] * x[k + 1];
+            }
+            x[k] = (x[k] - s) * inv[k];
         }
         // x <- T x = P_1 L_1 (P_2 L_2 (... x)): L_m adds y_i x_m to x_i (i > m).
         for m in (1..N - 1).rev() {
