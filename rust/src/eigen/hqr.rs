@@ -917,17 +917,31 @@ fn elmhes_lockstep<const L: usize>(
     const N: usize = LOCKSTEP_N;
     let idx = |i: usize, j: usize| i * N + j;
     let mut y = [[0.0_f64; L]; N];
+    // Four lanes: the elimination and the column update in `lanes4`'s AVX2 kernels.
+    let simd = L == 4 && lanes4::available();
     for m in 1..N - 1 {
         let mut x = [0.0_f64; L];
         let mut active = [false; L];
-        for j in 0..L {
-            let mut piv = m;
-            for r in m..N {
-                if g[idx(r, m - 1)][j].abs() > x[j].abs() {
-                    x[j] = g[idx(r, m - 1)][j];
-                    piv = r;
+        let mut pivs = [m; L];
+        if simd {
+            let g4 = (&*g as &dyn std::any::Any)
+                .downcast_ref::<lanes4::Lanes>()
+                .expect("four lanes");
+            let (x4, p4) = lanes4::pivots(g4, m);
+            x = std::array::from_fn(|j| x4[j]);
+            pivs = std::array::from_fn(|j| p4[j]);
+        } else {
+            for j in 0..L {
+                for r in m..N {
+                    if g[idx(r, m - 1)][j].abs() > x[j].abs() {
+                        x[j] = g[idx(r, m - 1)][j];
+                        pivs[j] = r;
+                    }
                 }
             }
+        }
+        for j in 0..L {
+            let piv = pivs[j];
             forms[j].swaps[m] = piv as u8;
             if piv != m {
                 for c in (m - 1)..N {
@@ -942,6 +956,25 @@ fn elmhes_lockstep<const L: usize>(
                 }
             }
             active[j] = x[j] != 0.0;
+        }
+        if simd {
+            let g4 = (g as &mut dyn std::any::Any)
+                .downcast_mut::<lanes4::Lanes>()
+                .expect("four lanes");
+            let y4 = (&mut y as &mut dyn std::any::Any)
+                .downcast_mut::<[[f64; 4]; N]>()
+                .expect("four lanes");
+            let on = mask::<L>(|j| active[j]);
+            let any = lanes4::eliminate(g4, m, &std::array::from_fn(|j| x[j]), on, y4);
+            for i in (m + 1)..N {
+                for j in 0..L {
+                    if active[j] {
+                        forms[j].h[idx(i, m - 1)] = y4[i][j];
+                    }
+                }
+            }
+            lanes4::add_columns(g4, m, y4, on & any);
+            continue;
         }
         // Rows below m: row i -= y_i row m, where y_i != 0.
         let mut any = [false; L];

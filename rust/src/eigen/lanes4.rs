@@ -53,11 +53,93 @@ pub(crate) struct Step {
 mod avx2 {
     use super::{Lanes, Reflector, Step};
     use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd, _mm256_cmp_pd,
-        _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd,
-        _mm256_set1_pd, _mm256_setzero_pd, _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd,
-        _mm256_xor_pd, _CMP_EQ_OQ, _CMP_NEQ_UQ,
+        __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd,
+        _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd,
+        _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd, _mm256_set_epi64x, _mm256_setzero_pd,
+        _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd, _CMP_EQ_OQ, _CMP_GT_OQ,
+        _CMP_NEQ_UQ,
     };
+
+    /// All ones in the lanes whose bit is set in `bits`, for `blendv`.
+    #[inline(always)]
+    fn mask(bits: u8) -> __m256d {
+        let lane = |j: u8| -i64::from(bits >> j & 1);
+        // SAFETY: a register-only intrinsic (AVX), called from AVX2 code.
+        unsafe { _mm256_castsi256_pd(_mm256_set_epi64x(lane(3), lane(2), lane(1), lane(0))) }
+    }
+
+    /// Step `m` of the elimination below row `m` (`hqr::elmhes_lockstep`): in the lanes of
+    /// `active`, `y_i = g[i, m-1] / x` into `y[i]`, `g[i, m-1] = 0`, and row `i -= y_i row m`
+    /// (columns `m..16`) where `y_i != 0`. Returns the lanes where some `y_i != 0`.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn eliminate(
+        g: &mut Lanes,
+        m: usize,
+        x: &[f64; 4],
+        active: u8,
+        y: &mut [[f64; 4]; 16],
+    ) -> u8 {
+        let (xv, on) = (splat(x), mask(active));
+        let mut any = 0;
+        for i in m + 1..16 {
+            let a = load(g, i * 16 + m - 1);
+            let yv = _mm256_blendv_pd(splat(&y[i]), _mm256_div_pd(a, xv), on);
+            y[i] = lanes(yv);
+            store(
+                g,
+                i * 16 + m - 1,
+                _mm256_blendv_pd(a, _mm256_setzero_pd(), on),
+            );
+            let nonzero = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_NEQ_UQ>(yv, _mm256_setzero_pd()));
+            let update = nonzero as u8 & active;
+            any |= update;
+            let up = mask(update);
+            for c in m..16 {
+                let (sv, t) = (load(g, m * 16 + c), load(g, i * 16 + c));
+                let v = _mm256_sub_pd(t, _mm256_mul_pd(yv, sv));
+                store(g, i * 16 + c, _mm256_blendv_pd(t, v, up));
+            }
+        }
+        any
+    }
+
+    /// The pivots of step `m` of the elimination: in each lane the first entry of largest
+    /// magnitude in column `m-1`, rows `m..16` (and its row), by strict comparison from 0
+    /// as in `hqr::elmhes_lockstep` (a NaN is never taken; all zero: 0 at row `m`).
+    #[target_feature(enable = "avx2")]
+    pub(super) fn pivots(g: &Lanes, m: usize) -> ([f64; 4], [usize; 4]) {
+        let sign = _mm256_set1_pd(-0.0);
+        let (mut best, mut best_abs) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        let mut row = _mm256_set1_pd(m as f64);
+        for r in m..16 {
+            let v = load(g, r * 16 + m - 1);
+            let a = _mm256_andnot_pd(sign, v);
+            let gt = _mm256_cmp_pd::<_CMP_GT_OQ>(a, best_abs);
+            best = _mm256_blendv_pd(best, v, gt);
+            best_abs = _mm256_blendv_pd(best_abs, a, gt);
+            row = _mm256_blendv_pd(row, _mm256_set1_pd(r as f64), gt);
+        }
+        (lanes(best), lanes(row).map(|r| r as usize))
+    }
+
+    /// Column `m += sum_i y_i column i` (`i = m+1..16` in order, from -0.0) in the lanes of
+    /// `which`.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn add_columns(g: &mut Lanes, m: usize, y: &[[f64; 4]; 16], which: u8) {
+        let on = mask(which);
+        for r in 0..16 {
+            let mut dot = _mm256_set1_pd(-0.0);
+            for i in m + 1..16 {
+                dot = _mm256_add_pd(dot, _mm256_mul_pd(load(g, r * 16 + i), splat(&y[i])));
+            }
+            let t = load(g, r * 16 + m);
+            store(
+                g,
+                r * 16 + m,
+                _mm256_blendv_pd(t, _mm256_add_pd(t, dot), on),
+            );
+        }
+    }
 
     fn lanes(v: __m256d) -> [f64; 4] {
         let mut out = [0.0; 4];
@@ -234,6 +316,59 @@ pub(crate) fn step_reflector(
     #[cfg(not(target_arch = "x86_64"))]
     {
         let _ = (g, k, m, l, nu, pqr);
+        unreachable!("AVX2 kernels off x86-64");
+    }
+}
+
+/// [`avx2::eliminate`]: step `m` of the lockstep elimination below row `m`. Call only where
+/// [`available`] is true.
+pub(crate) fn eliminate(
+    g: &mut Lanes,
+    m: usize,
+    x: &[f64; 4],
+    active: u8,
+    y: &mut [[f64; 4]; 16],
+) -> u8 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        assert!(available(), "AVX2 kernels on a processor without AVX2");
+        // SAFETY: the processor supports AVX2 (asserted just above).
+        unsafe { avx2::eliminate(g, m, x, active, y) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (g, m, x, active, y);
+        unreachable!("AVX2 kernels off x86-64");
+    }
+}
+
+/// [`avx2::pivots`]: each lane's pivot (value, row) of step `m` of the lockstep elimination.
+/// Call only where [`available`] is true.
+pub(crate) fn pivots(g: &Lanes, m: usize) -> ([f64; 4], [usize; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        assert!(available(), "AVX2 kernels on a processor without AVX2");
+        // SAFETY: the processor supports AVX2 (asserted just above).
+        unsafe { avx2::pivots(g, m) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (g, m);
+        unreachable!("AVX2 kernels off x86-64");
+    }
+}
+
+/// [`avx2::add_columns`]: the column update of step `m` of the lockstep elimination.
+pub(crate) fn add_columns(g: &mut Lanes, m: usize, y: &[[f64; 4]; 16], which: u8) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        assert!(available(), "AVX2 kernels on a processor without AVX2");
+        // SAFETY: the processor supports AVX2 (asserted just above).
+        unsafe { avx2::add_columns(g, m, y, which) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = (g, m, y, which);
         unreachable!("AVX2 kernels off x86-64");
     }
 }
