@@ -203,6 +203,24 @@ fn abs_max(xs: &[f64]) -> f64 {
 /// `Dc^-1 X Dc`, similar to `X`: the same eigenvalues. Returns `Dc` (the first `n`
 /// entries).
 fn equilibrate(a: &mut [f64], b: &mut [f64], n: usize) -> [f64; 32] {
+    #[cfg(target_arch = "x86_64")]
+    if crate::eigen::lanes4::available() {
+        // SAFETY: the processor supports AVX2, checked just above.
+        return unsafe { equilibrate_avx2(a, b, n) };
+    }
+    equilibrate_portable(a, b, n)
+}
+
+/// [`equilibrate`] compiled with AVX2 (the same operations: scalings by powers of two and
+/// maxima, exact in any register width).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn equilibrate_avx2(a: &mut [f64], b: &mut [f64], n: usize) -> [f64; 32] {
+    equilibrate_portable(a, b, n)
+}
+
+#[inline(always)]
+fn equilibrate_portable(a: &mut [f64], b: &mut [f64], n: usize) -> [f64; 32] {
     for r in 0..n {
         let f = inverse_power_of_two(abs_max(&a[r * n..(r + 1) * n]));
         a[r * n..(r + 1) * n].iter_mut().for_each(|x| *x *= f);
@@ -366,7 +384,26 @@ pub(crate) const ANTI: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1
 /// Solves `A X = B` in place for a row-major `n x n` matrix `A` (destroyed) and a
 /// row-major `n x nrhs` right-hand side `B` (overwritten by X), Gaussian elimination with
 /// partial pivoting. Returns the smallest and largest pivot magnitudes (0 pivot: singular).
+///
+/// On processors with AVX2 the same code runs compiled for it (wider registers for the
+/// row updates; no fused multiply-add, so bitwise the same results).
 pub(crate) fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::eigen::lanes4::available() {
+        // SAFETY: the processor supports AVX2, checked just above.
+        return unsafe { lu_solve_avx2(a, b, n, nrhs) };
+    }
+    lu_solve_sizes(a, b, n, nrhs)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lu_solve_avx2(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64) {
+    lu_solve_sizes(a, b, n, nrhs)
+}
+
+#[inline(always)]
+fn lu_solve_sizes(a: &mut [f64], b: &mut [f64], n: usize, nrhs: usize) -> (f64, f64) {
     // The sizes used get code with the sizes as constants (loops without run-time bounds);
     // the arithmetic is the same.
     match (n, nrhs) {
