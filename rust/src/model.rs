@@ -156,6 +156,21 @@ impl StateMatrices {
     pub fn at(&self, v: f64) -> Mat8 {
         self.a0 + self.a1 * (1.0 / v)
     }
+
+    /// The second-order blocks `(K, C0, C1)`, all `M^-1` times the physical matrices:
+    /// `A0 = [[0, I], [-K, -C0]]`, `A1 = [[0, 0], [0, -C1]]` (1/s^2, 1/s, m/s^2).
+    pub fn blocks(&self) -> (Mat4, Mat4, Mat4) {
+        let block = |m: &Mat8, c: usize| {
+            let mut b = Mat4::zeros();
+            for j in 0..4 {
+                for i in 0..4 {
+                    b[(i, j)] = -m[(4 + i, c + j)];
+                }
+            }
+            b
+        };
+        (block(&self.a0, 0), block(&self.a0, 4), block(&self.a1, 4))
+    }
 }
 
 /// Builds the split state matrix of eq 15 from the system matrices.

@@ -260,9 +260,7 @@ fn equilibrate_portable(a: &mut [f64], b: &mut [f64], n: usize) -> [f64; 32] {
 /// `V = 0` and the rest of its structure are removed, and its real roots are the same.
 /// Returns `None` when `K` is (numerically) singular; the caller then uses the 28 x 28 form.
 pub fn reduced_hopf_pencil(sm: &StateMatrices) -> Option<([f64; 256], [f64; 256])> {
-    let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
-    let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
-    let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
+    let (k, c0, c1) = sm.blocks();
     // Regularity of K judged on its rows equilibrated (M^-1 scales them by the masses).
     let mut k_eq = k;
     for r in 0..4 {
@@ -798,8 +796,7 @@ const LOW_SPEED_MARGIN: f64 = 1e-6;
 /// left half-plane for large `u`. `false` means "not decided" (a real part near zero, e.g.
 /// `K` singular, or `C1` singular): the caller then samples.
 fn stable_at_low_speed(sm: &StateMatrices) -> bool {
-    let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
-    let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
+    let (k, _, c1) = sm.blocks();
     let Some(c1_inv) = c1.try_inverse() else {
         return false;
     };

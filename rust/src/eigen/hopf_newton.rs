@@ -41,19 +41,11 @@ use crate::model::{Mat4, StateMatrices};
 /// Newton steps allowed; from the pencil's start two to four are typical.
 const MAX_STEPS: usize = 10;
 
-/// The blocks `K`, `C0`, `C1` (all `M^-1` times the physical ones) of the state matrices.
-fn blocks(sm: &StateMatrices) -> (Mat4, Mat4, Mat4) {
-    let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
-    let c0 = -sm.a0.fixed_view::<4, 4>(4, 4).into_owned();
-    let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
-    (k, c0, c1)
-}
-
 /// A kernel vector of the 16 x 16 pencil `F0 + u F1` at a root `u` (one step of inverse
 /// iteration on a fresh factorisation), or `None` on a zero pivot. The unknowns' order:
 /// `R` (symmetric, 10), then `S` (antisymmetric, 6).
 pub(crate) fn pencil_kernel(sm: &StateMatrices, u: f64) -> Option<[f64; 16]> {
-    let (k, c0, c1) = blocks(sm);
+    let (k, c0, c1) = sm.blocks();
     let c = c0 + c1 * u;
     let mut a = [0.0; 256];
     hopf_pencil_part(&k, &c, true, &mut a);
@@ -73,7 +65,7 @@ pub(crate) fn pencil_kernel(sm: &StateMatrices, u: f64) -> Option<[f64; 16]> {
 /// the kernel does not have the structure of a Hopf mode (`S = omega^2 P` with
 /// `omega^2 > 0`).
 pub(crate) fn omega_squared(sm: &StateMatrices, u: f64, z: &[f64; 16]) -> Option<f64> {
-    let (k, c0, c1) = blocks(sm);
+    let (k, c0, c1) = sm.blocks();
     let c = c0 + c1 * u;
     let (mut r, mut s) = (Mat4::zeros(), Mat4::zeros());
     for (col, &zc) in z.iter().enumerate() {
@@ -157,7 +149,7 @@ pub(crate) fn newton_quadratic(
     hi: f64,
     scale: f64,
 ) -> Option<HopfPoint> {
-    let (k, c0, c1) = blocks(sm);
+    let (k, c0, c1) = sm.blocks();
     let (mut u, mut w) = (1.0 / v, omega0);
     for _ in 0..MAX_STEPS {
         let c = c0 + c1 * u;
