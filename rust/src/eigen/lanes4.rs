@@ -277,7 +277,10 @@ mod avx2 {
             splat(&f.y),
             splat(&f.z),
         );
-        for i in l..=imax {
+        // Rows k+1..=imax first: they hold the next step's reflector column, which can then
+        // be formed while the rows above are updated (rows are independent).
+        let first = (k + 1).max(l).min(imax + 1);
+        for i in (first..=imax).chain(l..first) {
             let row = i * 16 + k;
             if three {
                 let (t0, t1, t2) = (load(g, row), load(g, row + 1), load(g, row + 2));
