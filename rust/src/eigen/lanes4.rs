@@ -228,16 +228,16 @@ mod avx2 {
         unsafe { _mm256_loadu_pd(x.as_ptr()) }
     }
 
+    /// The reflector's `(q, r, x, y, z)` in registers.
+    #[inline(always)]
+    fn coefficients(f: &Reflector) -> [__m256d; 5] {
+        [&f.q, &f.r, &f.x, &f.y, &f.z].map(splat)
+    }
+
     /// Rows `k`, `k+1` and, if `three`, `k+2` over columns `k..=nu`.
     #[target_feature(enable = "avx2")]
     pub(super) fn rows(g: &mut Lanes, k: usize, nu: usize, three: bool, f: &Reflector) {
-        let (q, r, x, y, z) = (
-            splat(&f.q),
-            splat(&f.r),
-            splat(&f.x),
-            splat(&f.y),
-            splat(&f.z),
-        );
+        let [q, r, x, y, z] = coefficients(f);
         let (i0, i1, i2) = (k * 16, (k + 1) * 16, (k + 2) * 16);
         if three {
             for c in k..=nu {
@@ -270,13 +270,7 @@ mod avx2 {
         three: bool,
         f: &Reflector,
     ) {
-        let (q, r, x, y, z) = (
-            splat(&f.q),
-            splat(&f.r),
-            splat(&f.x),
-            splat(&f.y),
-            splat(&f.z),
-        );
+        let [q, r, x, y, z] = coefficients(f);
         // Rows k+1..=imax first: they hold the next step's reflector column, which can then
         // be formed while the rows above are updated (rows are independent).
         let first = (k + 1).max(l).min(imax + 1);
@@ -301,110 +295,54 @@ mod avx2 {
     }
 }
 
-/// The reflector of step `k` with AVX2. Call only where [`available`] is true.
-pub(crate) fn step_reflector(
-    g: &Lanes,
-    k: usize,
-    m: usize,
-    l: usize,
-    nu: usize,
-    pqr: &[(f64, f64, f64); 4],
-) -> Step {
-    #[cfg(target_arch = "x86_64")]
-    {
-        assert!(available(), "AVX2 kernels on a processor without AVX2");
-        // SAFETY: the processor supports AVX2 (asserted just above).
-        unsafe { avx2::step_reflector(g, k, m, l, nu, pqr) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (g, k, m, l, nu, pqr);
-        unreachable!("AVX2 kernels off x86-64");
-    }
+/// Safe entry points to the `avx2` kernels, for callers that have checked [`available`]:
+/// each asserts it once more (cached by the standard library) and is unreachable off
+/// x86-64.
+macro_rules! entry {
+    ($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*) $(-> $ret:ty)?) => {
+        $(#[$doc])*
+        pub(crate) fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                assert!(available(), "AVX2 kernels on a processor without AVX2");
+                // SAFETY: the processor supports AVX2 (asserted just above).
+                unsafe { avx2::$name($($arg),*) }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                let _ = ($($arg,)*);
+                unreachable!("AVX2 kernels off x86-64");
+            }
+        }
+    };
 }
 
-/// [`avx2::eliminate`]: step `m` of the lockstep elimination below row `m`. Call only where
-/// [`available`] is true.
-pub(crate) fn eliminate(
-    g: &mut Lanes,
-    m: usize,
-    x: &[f64; 4],
-    active: u8,
-    y: &mut [[f64; 4]; 16],
-) -> u8 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        assert!(available(), "AVX2 kernels on a processor without AVX2");
-        // SAFETY: the processor supports AVX2 (asserted just above).
-        unsafe { avx2::eliminate(g, m, x, active, y) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (g, m, x, active, y);
-        unreachable!("AVX2 kernels off x86-64");
-    }
-}
-
-/// [`avx2::pivots`]: each lane's pivot (value, row) of step `m` of the lockstep elimination.
-/// Call only where [`available`] is true.
-pub(crate) fn pivots(g: &Lanes, m: usize) -> ([f64; 4], [usize; 4]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        assert!(available(), "AVX2 kernels on a processor without AVX2");
-        // SAFETY: the processor supports AVX2 (asserted just above).
-        unsafe { avx2::pivots(g, m) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (g, m);
-        unreachable!("AVX2 kernels off x86-64");
-    }
-}
-
-/// [`avx2::add_columns`]: the column update of step `m` of the lockstep elimination.
-pub(crate) fn add_columns(g: &mut Lanes, m: usize, y: &[[f64; 4]; 16], which: u8) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        assert!(available(), "AVX2 kernels on a processor without AVX2");
-        // SAFETY: the processor supports AVX2 (asserted just above).
-        unsafe { avx2::add_columns(g, m, y, which) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (g, m, y, which);
-        unreachable!("AVX2 kernels off x86-64");
-    }
-}
-
-/// The row update of one step with AVX2. Call only where [`available`] is true.
-pub(crate) fn rows(g: &mut Lanes, k: usize, nu: usize, three: bool, f: &Reflector) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        assert!(available(), "AVX2 kernels on a processor without AVX2");
-        // SAFETY: the processor supports AVX2 (asserted just above).
-        unsafe { avx2::rows(g, k, nu, three, f) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (g, k, nu, three, f);
-        unreachable!("AVX2 kernels off x86-64");
-    }
-}
-
-/// The column update of one step with AVX2. Call only where [`available`] is true.
-pub(crate) fn columns(g: &mut Lanes, k: usize, l: usize, imax: usize, three: bool, f: &Reflector) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        assert!(available(), "AVX2 kernels on a processor without AVX2");
-        // SAFETY: the processor supports AVX2 (asserted just above).
-        unsafe { avx2::columns(g, k, l, imax, three, f) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (g, k, l, imax, three, f);
-        unreachable!("AVX2 kernels off x86-64");
-    }
-}
+entry!(
+    /// The reflector of step `k` of the sweep (which lanes have none, its coefficients,
+    /// the new `g[k, k-1]`).
+    step_reflector(g: &Lanes, k: usize, m: usize, l: usize, nu: usize, pqr: &[(f64, f64, f64); 4]) -> Step
+);
+entry!(
+    /// Step `m` of the lockstep elimination below row `m`; returns the lanes with a
+    /// nonzero multiplier.
+    eliminate(g: &mut Lanes, m: usize, x: &[f64; 4], active: u8, y: &mut [[f64; 4]; 16]) -> u8
+);
+entry!(
+    /// Each lane's pivot (value, row) of step `m` of the lockstep elimination.
+    pivots(g: &Lanes, m: usize) -> ([f64; 4], [usize; 4])
+);
+entry!(
+    /// The column update of step `m` of the lockstep elimination, in the lanes of `which`.
+    add_columns(g: &mut Lanes, m: usize, y: &[[f64; 4]; 16], which: u8)
+);
+entry!(
+    /// The row update of one sweep step.
+    rows(g: &mut Lanes, k: usize, nu: usize, three: bool, f: &Reflector)
+);
+entry!(
+    /// The column update of one sweep step.
+    columns(g: &mut Lanes, k: usize, l: usize, imax: usize, three: bool, f: &Reflector)
+);
 
 #[cfg(test)]
 mod tests {
