@@ -712,7 +712,8 @@ fn shift_free_roots(us: Result<Vec<Complex64>>, v_max: f64) -> Result<(Vec<f64>,
     let v0 = reference_speed(v_max);
     let mut out = Vec::new();
     for u in us? {
-        if u.norm() > 0.0 {
+        // u != 0 (as |u| > 0, without the hypot).
+        if u.re != 0.0 || u.im != 0.0 {
             push_candidate(u.inv(), v0, v_max, &mut out);
         }
     }
