@@ -538,13 +538,15 @@ impl PencilSolve {
     /// A kernel vector of `F0 + u F1` at a root `u` of the pencil (an eigenvalue of `N`),
     /// in the unknowns' order (`R`, then `S`): the null vector of the Hessenberg form
     /// mapped back through the reduction, the balancing and the equilibration. `None` if
-    /// the form has a zero pivot there.
+    /// the result is not finite.
     pub(crate) fn kernel(&self, u: f64) -> Option<[f64; 16]> {
         let mut z = self.form.null_vector(u)?;
         for (x, d) in z.iter_mut().zip(&self.scale) {
             *x *= d;
         }
-        Some(z)
+        // Scales spread beyond the exponent range (not seen) would overflow: the caller
+        // then factorises the pencil afresh.
+        z.iter().all(|x| x.is_finite()).then_some(z)
     }
 }
 
