@@ -816,9 +816,11 @@ fn right_half_plane(m: &Mat4) -> bool {
             && largest > 0.0
             && (0..4).all(|i| m[(i, i)] > LOW_SPEED_MARGIN * largest);
     }
-    if hurwitz_certifies(m) {
-        return true;
-    }
+    hurwitz_certifies(m) || right_half_plane_by_eigenvalues(m)
+}
+
+/// [`right_half_plane`] from the computed eigenvalues of `m` (false if the QR fails).
+fn right_half_plane_by_eigenvalues(m: &Mat4) -> bool {
     let mut a = [0.0; 16];
     for i in 0..4 {
         for j in 0..4 {
@@ -1173,7 +1175,7 @@ fn balanced_amax(a: &Mat8) -> f64 {
         }
     }
     crate::eigen::balance(&mut b, 8);
-    b.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+    abs_max(&b)
 }
 
 /// `sqrt(slow radius / spectral radius)` (1 without isolated fast modes), the slow radius
@@ -1775,15 +1777,6 @@ mod tests {
         assert!(!stable_at_low_speed(&simplified_state_matrices(&p)));
     }
 
-    /// [`right_half_plane`] from the computed eigenvalues alone (the path without the
-    /// Hurwitz certificate).
-    fn right_half_plane_by_eigenvalues(m: &Mat4) -> bool {
-        let mut a: Vec<f64> = (0..16).map(|x| m[(x / 4, x % 4)]).collect();
-        let ev = crate::eigen::hqr::eigenvalues_in_place(&mut a, 4).unwrap();
-        let largest = ev.iter().fold(0.0_f64, |r, z| r.max(z.norm()));
-        largest > 0.0 && ev.iter().all(|z| z.re > LOW_SPEED_MARGIN * largest)
-    }
-
     #[test]
     fn the_hurwitz_certificate_never_contradicts_the_eigenvalues() {
         let mut next = crate::eigen::hqr::tests::uniform(4242);
@@ -1841,9 +1834,7 @@ mod tests {
         assert!(!hurwitz_certifies(&Mat4::zeros()));
         assert!(!hurwitz_certifies(&Mat4::from_element(f64::NAN)));
         // The default set's C1^-1 K is decided by it.
-        let sm = simplified_state_matrices(&BogieParams::default());
-        let c1 = -sm.a1.fixed_view::<4, 4>(4, 4).into_owned();
-        let k = -sm.a0.fixed_view::<4, 4>(4, 0).into_owned();
+        let (k, _, c1) = simplified_state_matrices(&BogieParams::default()).blocks();
         assert!(hurwitz_certifies(&(c1.try_inverse().unwrap() * k)));
     }
 

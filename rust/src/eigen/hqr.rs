@@ -924,10 +924,7 @@ fn elmhes_lockstep<const L: usize>(
         let mut active = [false; L];
         let mut pivs = [m; L];
         if simd {
-            let g4 = (&*g as &dyn std::any::Any)
-                .downcast_ref::<lanes4::Lanes>()
-                .expect("four lanes");
-            let (x4, p4) = lanes4::pivots(g4, m);
+            let (x4, p4) = lanes4::pivots(lanes4::four(g), m);
             x = std::array::from_fn(|j| x4[j]);
             pivs = std::array::from_fn(|j| p4[j]);
         } else {
@@ -958,12 +955,8 @@ fn elmhes_lockstep<const L: usize>(
             active[j] = x[j] != 0.0;
         }
         if simd {
-            let g4 = (g as &mut dyn std::any::Any)
-                .downcast_mut::<lanes4::Lanes>()
-                .expect("four lanes");
-            let y4 = (&mut y as &mut dyn std::any::Any)
-                .downcast_mut::<[[f64; 4]; N]>()
-                .expect("four lanes");
+            let g4: &mut lanes4::Lanes = lanes4::four(g);
+            let y4: &mut [[f64; 4]; N] = lanes4::four(&mut y);
             let on = mask::<L>(|j| active[j]);
             let any = lanes4::eliminate(g4, m, &std::array::from_fn(|j| x[j]), on, y4);
             for i in (m + 1)..N {
@@ -1157,19 +1150,14 @@ fn lockstep<const L: usize>(
             }
             let imax = if nu < k + 3 { nu } else { k + 3 };
             if simd {
-                let g4 = (g as &mut dyn std::any::Any)
-                    .downcast_mut::<lanes4::Lanes>()
-                    .expect("four lanes");
                 let four = std::array::from_fn(|j| pqr[j]);
-                let step = lanes4::step_reflector(g4, k, m, l, nu, &four);
+                let step = lanes4::step_reflector(lanes4::four(g), k, m, l, nu, &four);
                 match lanes.split(step.zero, g, &Handoff::Step(l, m, k, pqr)) {
                     None => continue 'lockstep,
                     Some(true) => continue, // no reflector in the lanes going on
                     Some(false) => {}
                 }
-                let g4 = (g as &mut dyn std::any::Any)
-                    .downcast_mut::<lanes4::Lanes>()
-                    .expect("four lanes");
+                let g4: &mut lanes4::Lanes = lanes4::four(g);
                 if let Some(sub) = step.sub {
                     g4[idx(k, k - 1)] = sub;
                 }
@@ -1458,10 +1446,7 @@ pub(crate) mod tests {
             .map(|m| hessenberg_eigenvalues_capped(&mut m.clone(), 16, cap))
             .collect();
         let mut copies = mats.clone();
-        let refs: [&mut [f64]; L] = {
-            let mut it = copies.iter_mut();
-            std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
-        };
+        let refs = copies.each_mut().map(|m| m.as_mut_slice());
         let mut g = interleave(&refs);
         let together = lockstep(&mut g, refs, cap, part_at);
         let mut failures = 0;
@@ -1566,15 +1551,10 @@ pub(crate) mod tests {
                 .collect();
             let mut copies = mats.clone();
             let mut scales = [[1.0; 16]; 3];
-            let refs: [&mut [f64]; 3] = {
-                let mut it = copies.iter_mut();
-                std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
-            };
-            let srefs: [&mut [f64; 16]; 3] = {
-                let mut it = scales.iter_mut();
-                std::array::from_fn(|_| it.next().unwrap())
-            };
-            balance_lockstep(refs, srefs);
+            balance_lockstep(
+                copies.each_mut().map(|m| m.as_mut_slice()),
+                scales.each_mut(),
+            );
             for ((a, d), (t, e)) in alone.iter().zip(copies.iter().zip(&scales)) {
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(a), bits(t));
@@ -1621,15 +1601,8 @@ pub(crate) mod tests {
                 .collect();
             let mut copies = mats.clone();
             let mut forms: [EliminationForm; 4] = Default::default();
-            let refs: [&mut [f64]; 4] = {
-                let mut it = copies.iter_mut();
-                std::array::from_fn(|_| it.next().unwrap().as_mut_slice())
-            };
-            let frefs: [&mut EliminationForm; 4] = {
-                let mut it = forms.iter_mut();
-                std::array::from_fn(|_| it.next().unwrap())
-            };
-            let together = eigenvalues_lockstep_elimination(refs, frefs, cap);
+            let refs = copies.each_mut().map(|m| m.as_mut_slice());
+            let together = eigenvalues_lockstep_elimination(refs, forms.each_mut(), cap);
             for ((a, fa), (t, ft)) in alone.iter().zip(together.iter().zip(&forms)) {
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&fa.h), bits(&ft.h));

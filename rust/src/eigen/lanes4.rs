@@ -15,6 +15,14 @@
 /// Four interleaved row-major 16 x 16 matrices, entry by entry.
 pub(crate) type Lanes = [[f64; 4]; 256];
 
+/// `x` as the four-lane type `U`, which it is where the lockstep routines (generic in the
+/// lane count) call the kernels: with four lanes.
+pub(crate) fn four<T: std::any::Any, U: std::any::Any>(x: &mut T) -> &mut U {
+    (x as &mut dyn std::any::Any)
+        .downcast_mut()
+        .expect("four lanes")
+}
+
 /// Whether the kernels can run on this processor (x86-64 with AVX2).
 #[inline]
 pub(crate) fn available() -> bool {
