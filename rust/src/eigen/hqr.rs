@@ -517,7 +517,11 @@ fn exceptional_shift(
 /// the sweep at row `m` (the test of EISPACK's hqr, invariant under scaling `(p, q, r)`,
 /// so it runs on `p h[m+1, m]` and without divisions).
 #[inline(always)]
-fn sweep_can_start(e: impl Fn(usize, usize) -> f64, m: usize, (x, y, w): (f64, f64, f64)) -> bool {
+pub(super) fn sweep_can_start(
+    e: impl Fn(usize, usize) -> f64,
+    m: usize,
+    (x, y, w): (f64, f64, f64),
+) -> bool {
     let z = e(m, m);
     let (rr, ss) = (x - z, y - z);
     let sub = e(m + 1, m);
@@ -547,7 +551,7 @@ fn first_column(
 
 /// Whether the subdiagonal entry `h[l, l-1]` is negligible (EISPACK's test).
 #[inline(always)]
-fn negligible(e: impl Fn(usize, usize) -> f64, l: usize, norm: f64) -> bool {
+pub(super) fn negligible(e: impl Fn(usize, usize) -> f64, l: usize, norm: f64) -> bool {
     let mut s = e(l - 1, l - 1).abs() + e(l, l).abs();
     if s == 0.0 {
         s = norm;
@@ -813,6 +817,25 @@ pub(crate) fn balance_lockstep<const L: usize>(
     hs: [&mut [f64]; L],
     scales: [&mut [f64; LOCKSTEP_N]; L],
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if L == 4 && lanes4::available() {
+        // SAFETY: the processor supports AVX2, checked just above.
+        return unsafe { balance_lockstep_avx2(hs, scales) };
+    }
+    balance_lockstep_g(hs, scales)
+}
+
+/// [`balance_lockstep`] compiled with AVX2: the four lanes' sums and scalings in one
+/// register (absolute values, additions in each lane's order, scalings by powers of two:
+/// bitwise the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn balance_lockstep_avx2<const L: usize>(hs: [&mut [f64]; L], scales: [&mut [f64; LOCKSTEP_N]; L]) {
+    balance_lockstep_g(hs, scales)
+}
+
+#[inline(always)]
+fn balance_lockstep_g<const L: usize>(hs: [&mut [f64]; L], scales: [&mut [f64; LOCKSTEP_N]; L]) {
     const N: usize = LOCKSTEP_N;
     let mut g = interleave(&hs);
     let idx = |i: usize, j: usize| i * N + j;
@@ -1053,6 +1076,8 @@ fn lockstep<const L: usize>(
         its: 0,
         cap,
         active: ((1u16 << L) - 1) as u8,
+        paused: 0,
+        saved: None,
     };
     // Four lanes fill one AVX2 register: the bulge-chasing updates then run in
     // `lanes4`'s kernels (bitwise the same arithmetic).
@@ -1069,21 +1094,31 @@ fn lockstep<const L: usize>(
             break;
         }
         let nu = lanes.nn as usize;
-        // Deflation: the first negligible subdiagonal entry from the bottom.
+        // Deflation: each lane's first negligible subdiagonal entry from the bottom, `at[j]`
+        // (0 if none). Lanes whose bottom has converged (`at` is `nu` or `nu - 1`) while
+        // others still need sweeps wait for them, unchanged, instead of leaving.
+        let mut at = [0_usize; L];
+        let mut open = lanes.active;
         let mut l = nu;
-        while l >= 1 {
-            let small = mask::<L>(|j| negligible(|a, b| g[idx(a, b)][j], l, norm[j]));
-            match lanes.split(small, g, &Handoff::Plan) {
-                None => continue 'lockstep,
-                Some(true) => {
-                    for j in 0..L {
-                        g[idx(l, l - 1)][j] = 0.0;
-                    }
-                    break;
-                }
-                Some(false) => l -= 1,
-            }
+        if simd {
+            let at4: &mut [usize; 4] = lanes4::four(&mut at);
+            lanes4::deflation(lanes4::four(g), nu, lanes4::four(&mut norm), open, at4);
+            open = 0;
         }
+        while l >= 1 && open != 0 {
+            let small = open & mask::<L>(|j| negligible(|a, b| g[idx(a, b)][j], l, norm[j]));
+            for j in 0..L {
+                if small >> j & 1 == 1 {
+                    g[idx(l, l - 1)][j] = 0.0;
+                    at[j] = l;
+                }
+            }
+            open &= !small;
+            l -= 1;
+        }
+        let Some(l) = lanes.plan(&at, g) else {
+            continue 'lockstep;
+        };
         let x: [f64; L] = std::array::from_fn(|j| g[idx(nu, nu)][j]);
         if l == nu {
             lanes.each(|j, out, shift| out.push(Complex64::new(x[j] + shift, 0.0)));
@@ -1100,9 +1135,14 @@ fn lockstep<const L: usize>(
             continue;
         }
         if lanes.its == cap {
-            // Each lane reports the cap itself.
+            // Each lane reports the cap itself (a waiting lane, unchanged, deflates first).
             lanes.leave(lanes.active, g, &Handoff::Plan);
             break;
+        }
+        lanes.save(g);
+        #[cfg(test)]
+        if lanes.paused != 0 {
+            tests::WAITING_SWEEPS.with(|c| c.set(c.get() + 1));
         }
         let mut xyw = [(0.0, 0.0, 0.0); MAX_LANES];
         for j in 0..L {
@@ -1110,7 +1150,7 @@ fn lockstep<const L: usize>(
         }
         if lanes.its > 0 && lanes.its % 10 == 0 {
             let bottom = (lanes.its / 10) % 2 == 1;
-            for j in 0..L {
+            for j in (0..L).filter(|j| lanes.paused >> j & 1 == 0) {
                 lanes.shift_total[j] += x[j];
                 for i in 0..=nu {
                     g[idx(i, i)][j] -= x[j];
@@ -1124,7 +1164,18 @@ fn lockstep<const L: usize>(
         // Where the sweep starts.
         let mut m = nu - 2;
         while m > l {
-            let start = mask::<L>(|j| sweep_can_start(|a, b| g[idx(a, b)][j], m, xyw[j]));
+            let start = if simd {
+                let four = std::array::from_fn(|j| xyw[j]);
+                let sweeping = lanes.active & !lanes.paused;
+                let (at_m, can) = lanes4::sweep_start(lanes4::four(g), m, l, &four, sweeping);
+                m = at_m;
+                if m == l {
+                    break;
+                }
+                can
+            } else {
+                mask::<L>(|j| sweep_can_start(|a, b| g[idx(a, b)][j], m, xyw[j]))
+            };
             match lanes.split(start, g, &Handoff::Setup(l, xyw)) {
                 None => continue 'lockstep,
                 Some(true) => break,
@@ -1145,6 +1196,7 @@ fn lockstep<const L: usize>(
         sweeps += 1;
         for k in m..nu {
             if k == m + 1 && part_at == Some(sweeps) {
+                lanes.leave_paused();
                 lanes.leave(lanes.active, g, &Handoff::Step(l, m, k, pqr));
                 break 'lockstep;
             }
@@ -1260,6 +1312,7 @@ fn lockstep<const L: usize>(
                 }
             }
         }
+        lanes.restore(g);
     }
     lanes.results.map(|r| r.expect("every lane has finished"))
 }
@@ -1285,6 +1338,13 @@ struct Lanes<'a, const L: usize> {
     cap: usize,
     /// Bit `j`: lane `j` is still in lockstep.
     active: u8,
+    /// Bit `j`: lane `j` (active) has converged at the bottom and waits, unchanged, while
+    /// the other active lanes sweep ([`Lanes::plan`]).
+    paused: u8,
+    /// The matrices as they were before the current sweep, while some lanes wait: the
+    /// waiting lanes are restored from it afterwards (the sweep runs on all lanes' data)
+    /// and leave from it.
+    saved: Option<Box<[[f64; L]; LOCKSTEP_N * LOCKSTEP_N]>>,
 }
 
 impl<const L: usize> Lanes<'_, L> {
@@ -1298,9 +1358,10 @@ impl<const L: usize> Lanes<'_, L> {
         }
     }
 
-    /// A decision where the active lanes in `yes` take one way and the others the other:
-    /// the larger group goes on (`yes` on a tie), the rest leave at `at`. `Some(way)` for
-    /// the lanes going on, `None` when none is left in lockstep (a lone lane leaves too).
+    /// A decision of the sweep where the sweeping lanes in `yes` take one way and the
+    /// others the other: the larger group goes on (`yes` on a tie), the rest leave at `at`.
+    /// `Some(way)` for the lanes going on, `None` when none is left in lockstep (a lone
+    /// lane leaves too, a waiting one with it).
     #[inline(always)]
     fn split(
         &mut self,
@@ -1308,8 +1369,9 @@ impl<const L: usize> Lanes<'_, L> {
         g: &[[f64; L]; LOCKSTEP_N * LOCKSTEP_N],
         at: &Handoff,
     ) -> Option<bool> {
-        let yes = yes & self.active;
-        let no = self.active & !yes;
+        let sweeping = self.active & !self.paused;
+        let yes = yes & sweeping;
+        let no = sweeping & !yes;
         if no == 0 {
             return Some(true);
         }
@@ -1319,11 +1381,92 @@ impl<const L: usize> Lanes<'_, L> {
         let way = yes.count_ones() >= no.count_ones();
         let (stay, leave) = if way { (yes, no) } else { (no, yes) };
         self.leave(leave, g, at);
-        if stay.count_ones() < 2 {
+        if (stay | self.paused).count_ones() < 2 {
             self.leave(stay, g, at);
+            self.leave_paused();
             return None;
         }
         Some(way)
+    }
+
+    /// The deflation decision, from each active lane's first negligible subdiagonal
+    /// position `at[j]` (0 if none) at the bottom `nn`: the `l` the lanes going on share
+    /// (`nn`: a 1 x 1 block deflates, `nn - 1`: a 2 x 2 block, below: a sweep on rows
+    /// `l..=nn`), `None` when none is left in lockstep.
+    ///
+    /// While some lanes need a sweep, those that have converged at the bottom wait
+    /// (`paused`) rather than leave: a waiting lane is not changed, and takes the same
+    /// decision again after the sweep, so that it deflates with the others once they
+    /// converge the same way. Lanes that need sweeps on different rows, or deflate blocks
+    /// of different sizes, part: the larger group goes on (the larger `l`, the 1 x 1 block
+    /// on a tie), the others leave. A lone lane leaves too.
+    fn plan(&mut self, at: &[usize; L], g: &[[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) -> Option<usize> {
+        let nu = self.nn as usize;
+        self.paused = 0;
+        let with = |l: usize| mask::<L>(|j| at[j] == l) & self.active;
+        let converged = with(nu) | if nu >= 1 { with(nu - 1) } else { 0 };
+        let sweeping = self.active & !converged;
+        // Candidates in order of preference on a tie.
+        let mut best: Option<(usize, u8)> = None;
+        let ways: &mut dyn Iterator<Item = usize> = if sweeping != 0 {
+            &mut (0..nu.saturating_sub(1)).rev()
+        } else {
+            &mut (nu.saturating_sub(1)..=nu).rev()
+        };
+        for l in ways {
+            let group = with(l);
+            if group.count_ones() > best.map_or(0, |(_, b)| b.count_ones()) {
+                best = Some((l, group));
+            }
+        }
+        let (l, stay) = best.expect("an active lane");
+        let waiting = if sweeping != 0 { converged } else { 0 };
+        self.leave(self.active & !stay & !waiting, g, &Handoff::Plan);
+        if (stay | waiting).count_ones() < 2 {
+            self.leave(self.active, g, &Handoff::Plan);
+            return None;
+        }
+        self.paused = waiting;
+        Some(l)
+    }
+
+    /// Keeps the matrices before a sweep while some lanes wait ([`Lanes::plan`]).
+    #[inline(always)]
+    fn save(&mut self, g: &[[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) {
+        if self.paused != 0 {
+            match &mut self.saved {
+                Some(s) => **s = *g,
+                None => self.saved = Some(Box::new(*g)),
+            }
+        }
+    }
+
+    /// Puts the waiting lanes back as they were before the sweep.
+    #[inline(always)]
+    fn restore(&mut self, g: &mut [[f64; L]; LOCKSTEP_N * LOCKSTEP_N]) {
+        let paused = self.paused & self.active;
+        if paused != 0 {
+            let saved = self.saved.as_deref().expect("saved before the sweep");
+            for (e, s) in g.iter_mut().zip(saved.iter()) {
+                for j in 0..L {
+                    if paused >> j & 1 == 1 {
+                        e[j] = s[j];
+                    }
+                }
+            }
+        }
+        self.paused = 0;
+    }
+
+    /// The waiting lanes leave, as they were before the sweep, at the start of a plan.
+    fn leave_paused(&mut self) {
+        let paused = self.paused & self.active;
+        if paused != 0 {
+            let saved = self.saved.take().expect("saved before the sweep");
+            self.leave(paused, &saved, &Handoff::Plan);
+            self.saved = Some(saved);
+        }
+        self.paused = 0;
     }
 
     /// The lanes in `which` leave at `at` and finish alone.
@@ -1517,6 +1660,43 @@ pub(crate) mod tests {
         for sweep in 1..30 {
             check_lockstep_parting([a.clone(), a.clone()], cap, Some(sweep));
         }
+    }
+
+    thread_local! {
+        /// Sweeps the lockstep QR ran while some lane waited (this thread's count).
+        pub(super) static WAITING_SWEEPS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+
+    #[test]
+    fn lanes_that_converge_first_wait_and_stay_bitwise() {
+        let mut next = uniform(777);
+        let cap = max_iterations_per_eigenvalue(16);
+        let waited = || WAITING_SWEEPS.with(|c| c.get());
+        let before = waited();
+        for _ in 0..20 {
+            let a = random_hessenberg(&mut next);
+            // The same matrix with its last row decoupled: that lane deflates at once and
+            // waits while the others sweep; the copies with a tiny change part later.
+            let mut first = a.clone();
+            first[15 * 16 + 14] = 0.0;
+            let mut near = a.clone();
+            for x in near.iter_mut() {
+                *x *= 1.0 + 1e-9 * next();
+            }
+            check_lockstep([first.clone(), a.clone(), a.clone(), near.clone()], cap);
+            check_lockstep([a.clone(), first.clone()], cap);
+            check_lockstep([first.clone(), first.clone(), a.clone()], cap);
+            // Every lane leaving in the middle of a sweep while one waits.
+            for sweep in 1..8 {
+                check_lockstep_parting([first.clone(), a.clone(), a.clone()], cap, Some(sweep));
+            }
+        }
+        assert!(waited() > before, "no lane ever waited");
+        // The cap hit while a lane waits: the waiting lane still deflates and fails
+        // alone, as in a run of its own.
+        let mut first = cyclic(16);
+        first[15 * 16 + 14] = 0.0;
+        check_lockstep([first, cyclic(16), cyclic(16)], 5);
     }
 
     #[test]

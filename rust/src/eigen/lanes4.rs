@@ -65,7 +65,7 @@ mod avx2 {
         _mm256_castsi256_pd, _mm256_cmp_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_movemask_pd,
         _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd, _mm256_set_epi64x, _mm256_setzero_pd,
         _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd, _CMP_EQ_OQ, _CMP_GT_OQ,
-        _CMP_NEQ_UQ,
+        _CMP_LE_OQ, _CMP_NEQ_UQ,
     };
 
     /// All ones in the lanes whose bit is set in `bits`, for `blendv`.
@@ -147,6 +147,94 @@ mod avx2 {
                 _mm256_blendv_pd(t, _mm256_add_pd(t, dot), on),
             );
         }
+    }
+
+    /// The deflation scan of `hqr::lockstep` from the bottom `nu` up: in each lane of
+    /// `open`, the first `l >= 1` whose subdiagonal entry `g[l, l-1]` is negligible
+    /// (`hqr::negligible`, with the lane's `norm`) goes into `at` and that entry is set to
+    /// zero; lanes with none keep `at` as it was.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn deflation(
+        g: &mut Lanes,
+        nu: usize,
+        norm: &[f64; 4],
+        mut open: u8,
+        at: &mut [usize; 4],
+    ) {
+        let sign = _mm256_set1_pd(-0.0);
+        let abs = |v| _mm256_andnot_pd(sign, v);
+        let (zero, eps, norm) = (
+            _mm256_setzero_pd(),
+            _mm256_set1_pd(f64::EPSILON),
+            splat(norm),
+        );
+        let mut l = nu;
+        while l >= 1 && open != 0 {
+            let s = _mm256_add_pd(abs(load(g, (l - 1) * 17)), abs(load(g, l * 17)));
+            let s = _mm256_blendv_pd(s, norm, _mm256_cmp_pd::<_CMP_EQ_OQ>(s, zero));
+            let sub = load(g, l * 17 - 1);
+            let small = _mm256_cmp_pd::<_CMP_LE_OQ>(abs(sub), _mm256_mul_pd(eps, s));
+            let small_bits = _mm256_movemask_pd(small) as u8 & open;
+            if small_bits != 0 {
+                store(g, l * 17 - 1, _mm256_blendv_pd(sub, zero, mask(small_bits)));
+                for (j, a) in at.iter_mut().enumerate() {
+                    if small_bits >> j & 1 == 1 {
+                        *a = l;
+                    }
+                }
+                open &= !small_bits;
+            }
+            l -= 1;
+        }
+    }
+
+    /// The sweep-start scan of `hqr::lockstep`: from row `m` down to `l + 1`, the first
+    /// row where some lane of `want` can start the sweep (`hqr::sweep_can_start` with the
+    /// lane's shifts `xyw`), and the lanes that can there; `(l, 0)` if there is none.
+    #[target_feature(enable = "avx2")]
+    pub(super) fn sweep_start(
+        g: &Lanes,
+        mut m: usize,
+        l: usize,
+        xyw: &[(f64, f64, f64); 4],
+        want: u8,
+    ) -> (usize, u8) {
+        let sign = _mm256_set1_pd(-0.0);
+        let abs = |v| _mm256_andnot_pd(sign, v);
+        let eps = _mm256_set1_pd(f64::EPSILON);
+        let (x, y, w) = (
+            splat(&xyw.map(|t| t.0)),
+            splat(&xyw.map(|t| t.1)),
+            splat(&xyw.map(|t| t.2)),
+        );
+        while m > l {
+            let z = load(g, m * 17);
+            let (rr, ss) = (_mm256_sub_pd(x, z), _mm256_sub_pd(y, z));
+            let sub = load(g, (m + 1) * 16 + m);
+            let p = _mm256_add_pd(
+                _mm256_sub_pd(_mm256_mul_pd(rr, ss), w),
+                _mm256_mul_pd(load(g, m * 17 + 1), sub),
+            );
+            let e11 = load(g, (m + 1) * 17);
+            let q = _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(e11, z), rr), ss);
+            let r = load(g, (m + 2) * 16 + m + 1);
+            let u = _mm256_mul_pd(
+                _mm256_mul_pd(abs(load(g, m * 17 - 1)), _mm256_add_pd(abs(q), abs(r))),
+                abs(sub),
+            );
+            let v = _mm256_mul_pd(
+                abs(p),
+                _mm256_add_pd(_mm256_add_pd(abs(load(g, (m - 1) * 17)), abs(z)), abs(e11)),
+            );
+            let can = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(u, _mm256_mul_pd(eps, v)))
+                as u8
+                & want;
+            if can != 0 {
+                return (m, can);
+            }
+            m -= 1;
+        }
+        (l, 0)
     }
 
     fn lanes(v: __m256d) -> [f64; 4] {
@@ -344,6 +432,16 @@ entry!(
     add_columns(g: &mut Lanes, m: usize, y: &[[f64; 4]; 16], which: u8)
 );
 entry!(
+    /// The deflation scan: each open lane's first negligible subdiagonal position from
+    /// `nu` up, into `at` (its entry set to zero).
+    deflation(g: &mut Lanes, nu: usize, norm: &[f64; 4], open: u8, at: &mut [usize; 4])
+);
+entry!(
+    /// The sweep-start scan: the first row from `m` down to `l + 1` where some lane of
+    /// `want` can start, and those lanes; `(l, 0)` if none.
+    sweep_start(g: &Lanes, m: usize, l: usize, xyw: &[(f64, f64, f64); 4], want: u8) -> (usize, u8)
+);
+entry!(
     /// The row update of one sweep step.
     rows(g: &mut Lanes, k: usize, nu: usize, three: bool, f: &Reflector)
 );
@@ -499,6 +597,65 @@ mod tests {
             for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
                 assert_eq!(x.to_bits(), y.to_bits(), "case {case}");
             }
+        }
+    }
+
+    #[test]
+    fn the_scans_are_bitwise_the_portable_tests() {
+        use crate::eigen::hqr::{negligible, sweep_can_start};
+        if !available() {
+            return;
+        }
+        let mut next = crate::eigen::hqr::tests::uniform(4242);
+        for case in 0..400_usize {
+            let mut g: Lanes = std::array::from_fn(|_| std::array::from_fn(|_| next() - 0.5));
+            // Small subdiagonals (negligible or just not), a zero diagonal pair, a NaN.
+            for _ in 0..case % 6 {
+                let (i, j) = (1 + (next() * 15.0) as usize, (next() * 4.0) as usize);
+                g[i * 17 - 1][j] = if case % 2 == 0 { 1e-17 } else { 1e-15 } * (next() - 0.5);
+                if case % 7 == 0 {
+                    (g[i * 17][j], g[(i - 1) * 17][j]) = (0.0, 0.0);
+                }
+            }
+            if case % 11 == 0 {
+                g[(5 + case % 9) * 17 - 1][case % 4] = f64::NAN;
+            }
+            let norm: [f64; 4] = std::array::from_fn(|_| next());
+            let nu = 2 + case % 14;
+            let open = (case % 16) as u8;
+            let (mut a, mut b) = (g, g);
+            let (mut at_a, mut at_b) = ([99; 4], [99; 4]);
+            let mut left = open;
+            for l in (1..=nu).rev() {
+                for j in 0..4 {
+                    if left >> j & 1 == 1 && negligible(|r, c| a[r * 16 + c][j], l, norm[j]) {
+                        a[l * 17 - 1][j] = 0.0;
+                        at_a[j] = l;
+                        left &= !(1 << j);
+                    }
+                }
+            }
+            deflation(&mut b, nu, &norm, open, &mut at_b);
+            assert_eq!(at_a, at_b, "case {case}");
+            for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
+                assert_eq!(x.to_bits(), y.to_bits(), "case {case}");
+            }
+            // The sweep start, from the bottom of the same matrices.
+            let xyw: [(f64, f64, f64); 4] = std::array::from_fn(|_| (next(), next(), next()));
+            let l = (case / 3) % (nu - 1);
+            let want = (1 + case % 15) as u8;
+            let mut expect = (l, 0);
+            for m in (l + 1..=nu - 2).rev() {
+                let can = (0..4).fold(0u8, |acc, j| {
+                    acc | u8::from(sweep_can_start(|r, c| g[r * 16 + c][j], m, xyw[j])) << j
+                }) & want;
+                if can != 0 {
+                    expect = (m, can);
+                    break;
+                }
+            }
+            let from = nu.saturating_sub(2).max(l);
+            assert_eq!(sweep_start(&g, from, l, &xyw, want), expect, "case {case}");
         }
     }
 }
