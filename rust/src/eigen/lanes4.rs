@@ -334,24 +334,28 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     pub(super) fn rows(g: &mut Lanes, k: usize, nu: usize, three: bool, f: &Reflector) {
         let [q, r, x, y, z] = coefficients(f);
-        let (i0, i1, i2) = (k * 16, (k + 1) * 16, (k + 2) * 16);
+        // The rows as slices of 16 entries, and the columns in range: the loops need no
+        // bounds checks.
+        assert!(nu < 16 && k + 1 + usize::from(three) <= nu);
+        let (r0, rest) = g[k * 16..(k + 2 + usize::from(three)) * 16].split_at_mut(16);
+        let (r1, r2) = rest.split_at_mut(16);
         if three {
-            for c in k..=nu {
-                let (a0, a1, a2) = (load(g, i0 + c), load(g, i1 + c), load(g, i2 + c));
+            for c in k..nu + 1 {
+                let (a0, a1, a2) = (get(&r0[c]), get(&r1[c]), get(&r2[c]));
                 let pp = _mm256_add_pd(
                     _mm256_add_pd(a0, _mm256_mul_pd(q, a1)),
                     _mm256_mul_pd(r, a2),
                 );
-                store(g, i2 + c, _mm256_sub_pd(a2, _mm256_mul_pd(pp, z)));
-                store(g, i1 + c, _mm256_sub_pd(a1, _mm256_mul_pd(pp, y)));
-                store(g, i0 + c, _mm256_sub_pd(a0, _mm256_mul_pd(pp, x)));
+                put(&mut r2[c], _mm256_sub_pd(a2, _mm256_mul_pd(pp, z)));
+                put(&mut r1[c], _mm256_sub_pd(a1, _mm256_mul_pd(pp, y)));
+                put(&mut r0[c], _mm256_sub_pd(a0, _mm256_mul_pd(pp, x)));
             }
         } else {
-            for c in k..=nu {
-                let (a0, a1) = (load(g, i0 + c), load(g, i1 + c));
+            for c in k..nu + 1 {
+                let (a0, a1) = (get(&r0[c]), get(&r1[c]));
                 let pp = _mm256_add_pd(a0, _mm256_mul_pd(q, a1));
-                store(g, i1 + c, _mm256_sub_pd(a1, _mm256_mul_pd(pp, y)));
-                store(g, i0 + c, _mm256_sub_pd(a0, _mm256_mul_pd(pp, x)));
+                put(&mut r1[c], _mm256_sub_pd(a1, _mm256_mul_pd(pp, y)));
+                put(&mut r0[c], _mm256_sub_pd(a0, _mm256_mul_pd(pp, x)));
             }
         }
     }
@@ -367,27 +371,59 @@ mod avx2 {
         f: &Reflector,
     ) {
         let [q, r, x, y, z] = coefficients(f);
+        assert!(imax < 16 && k + 1 + usize::from(three) < 16 && l <= k + 1);
         // Rows k+1..=imax first: they hold the next step's reflector column, which can then
         // be formed while the rows above are updated (rows are independent).
-        let first = (k + 1).max(l).min(imax + 1);
-        for i in (first..=imax).chain(l..first) {
-            let row = i * 16 + k;
-            if three {
-                let (t0, t1, t2) = (load(g, row), load(g, row + 1), load(g, row + 2));
+        let first = (k + 1).min(imax + 1);
+        if three {
+            let update = |t: &mut [[f64; 4]; 3]| {
+                let (t0, t1, t2) = (get(&t[0]), get(&t[1]), get(&t[2]));
                 let pp = _mm256_add_pd(
                     _mm256_add_pd(_mm256_mul_pd(x, t0), _mm256_mul_pd(y, t1)),
                     _mm256_mul_pd(z, t2),
                 );
-                store(g, row, _mm256_sub_pd(t0, pp));
-                store(g, row + 1, _mm256_sub_pd(t1, _mm256_mul_pd(pp, q)));
-                store(g, row + 2, _mm256_sub_pd(t2, _mm256_mul_pd(pp, r)));
-            } else {
-                let (t0, t1) = (load(g, row), load(g, row + 1));
+                put(&mut t[0], _mm256_sub_pd(t0, pp));
+                put(&mut t[1], _mm256_sub_pd(t1, _mm256_mul_pd(pp, q)));
+                put(&mut t[2], _mm256_sub_pd(t2, _mm256_mul_pd(pp, r)));
+            };
+            for i in first..imax + 1 {
+                update(entries(g, i * 16 + k));
+            }
+            for i in l..first {
+                update(entries(g, i * 16 + k));
+            }
+        } else {
+            let update = |t: &mut [[f64; 4]; 2]| {
+                let (t0, t1) = (get(&t[0]), get(&t[1]));
                 let pp = _mm256_add_pd(_mm256_mul_pd(x, t0), _mm256_mul_pd(y, t1));
-                store(g, row, _mm256_sub_pd(t0, pp));
-                store(g, row + 1, _mm256_sub_pd(t1, _mm256_mul_pd(pp, q)));
+                put(&mut t[0], _mm256_sub_pd(t0, pp));
+                put(&mut t[1], _mm256_sub_pd(t1, _mm256_mul_pd(pp, q)));
+            };
+            for i in first..imax + 1 {
+                update(entries(g, i * 16 + k));
+            }
+            for i in l..first {
+                update(entries(g, i * 16 + k));
             }
         }
+    }
+
+    /// Entries `at..at + W` of `g`.
+    #[inline(always)]
+    fn entries<const W: usize>(g: &mut Lanes, at: usize) -> &mut [[f64; 4]; W] {
+        (&mut g[at..at + W]).try_into().expect("W entries")
+    }
+
+    #[inline(always)]
+    fn get(e: &[f64; 4]) -> __m256d {
+        // SAFETY: four contiguous f64; unaligned load.
+        unsafe { _mm256_loadu_pd(e.as_ptr()) }
+    }
+
+    #[inline(always)]
+    fn put(e: &mut [f64; 4], v: __m256d) {
+        // SAFETY: four contiguous f64; unaligned store.
+        unsafe { _mm256_storeu_pd(e.as_mut_ptr(), v) }
     }
 }
 
