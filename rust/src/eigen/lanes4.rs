@@ -1,5 +1,7 @@
-//! AVX2 kernels for the bulge-chasing updates of the lockstep QR sweep
-//! ([`super::hqr`]) when it runs four 16 x 16 matrices side by side.
+//! AVX2 kernels for the lockstep Hessenberg reduction and QR iteration ([`super::hqr`])
+//! when they run four 16 x 16 matrices side by side: the elimination's pivots and
+//! updates, the sweep's reflectors and bulge-chasing updates, and the deflation and
+//! sweep-start tests.
 //!
 //! Each entry of the interleaved matrices is an `[f64; 4]` (one value per matrix), so one
 //! 256-bit register holds it whole. The compiler's own vectoriser keeps those values in
