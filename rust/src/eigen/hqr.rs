@@ -1406,14 +1406,15 @@ impl<const L: usize> Lanes<'_, L> {
         let with = |l: usize| mask::<L>(|j| at[j] == l) & self.active;
         let converged = with(nu) | if nu >= 1 { with(nu - 1) } else { 0 };
         let sweeping = self.active & !converged;
-        // Candidates in order of preference on a tie.
-        let mut best: Option<(usize, u8)> = None;
-        let ways: &mut dyn Iterator<Item = usize> = if sweeping != 0 {
-            &mut (0..nu.saturating_sub(1)).rev()
+        // The ways open (sweeps below nu - 1, else the two deflations), larger l first:
+        // the preference on a tie.
+        let ways = if sweeping != 0 {
+            0..nu.saturating_sub(1)
         } else {
-            &mut (nu.saturating_sub(1)..=nu).rev()
+            nu.saturating_sub(1)..nu + 1
         };
-        for l in ways {
+        let mut best: Option<(usize, u8)> = None;
+        for l in ways.rev() {
             let group = with(l);
             if group.count_ones() > best.map_or(0, |(_, b)| b.count_ones()) {
                 best = Some((l, group));

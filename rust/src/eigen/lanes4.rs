@@ -308,16 +308,15 @@ mod avx2 {
         }
     }
 
+    /// Entry `i` of `g` (bounds-checked index).
     #[inline(always)]
     fn load(g: &Lanes, i: usize) -> __m256d {
-        // SAFETY: `g[i]` is four contiguous f64 (bounds-checked index); unaligned load.
-        unsafe { _mm256_loadu_pd(g[i].as_ptr()) }
+        get(&g[i])
     }
 
     #[inline(always)]
     fn store(g: &mut Lanes, i: usize, v: __m256d) {
-        // SAFETY: `g[i]` is four contiguous f64 (bounds-checked index); unaligned store.
-        unsafe { _mm256_storeu_pd(g[i].as_mut_ptr(), v) }
+        put(&mut g[i], v)
     }
 
     #[inline(always)]
