@@ -6,10 +6,20 @@
 
 For the default parameter set and the map of the critical speed over (k_x, k_y) on
 ``geomspace(1e5, 1e7, n) x geomspace(1e5, 1e7, n)`` N/m (``v_max = 300`` m/s) it prints,
-per size: the Rust time (median of 3 runs for n <= 200, one run above), the baseline time
-(one run; above ``--skip-baseline-above`` an *estimate*, scaled per point from a 50 x 50
-sub-map of the same grid), their ratio, the cost per grid point, and the fraction of points
-where both agree (1e-9 relative; ``inf`` and ``0.0`` exactly). Sizes above 200 run the
+per size: the Rust time, the baseline time (one run; above ``--skip-baseline-above`` an
+*estimate*, scaled per point from a 50 x 50 sub-map of the same grid), their ratio, the cost
+per grid point, and the fraction of points where both agree (1e-9 relative; ``inf`` and
+``0.0`` exactly).
+
+Where the baseline runs in full (n <= ``--skip-baseline-above``), the two are timed
+*interleaved*: the baseline map in ``--blocks`` blocks of rows (each point's baseline result
+does not depend on the others in its block, so the blocks put together are the full map),
+and one Rust map before the first block and after each block. So both are timed over the
+same stretch of time: the Rust figure is the median of those runs (their range is printed
+too), the ratio is the baseline's total over that median. This matters on a shared host,
+whose speed drifts by tens of percent over minutes: a Rust map takes a fraction of a second,
+and three runs in a row land in whatever phase the host is in, while the baseline's tens of
+seconds average over the phases. Sizes above 200 run the
 Rust map once, first, in a child process, so that its peak RSS (``getrusage`` maxrss) is
 the map's own. Then the cost of one 8 x 8 eigen-solve, in Rust (parallel) and NumPy, next
 to a rough flop count.
@@ -25,6 +35,7 @@ absolute times across runs.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import platform
@@ -168,24 +179,64 @@ def sub_indices(n: int, m: int = SUB_MAP) -> NDArray[np.intp]:
     return np.unique(np.round(np.linspace(0, n - 1, m)).astype(np.intp))
 
 
+def interleaved(
+    n: int, n_speeds: int, blocks: int
+) -> tuple[list[float], list[float], FloatArray, float, FloatArray]:
+    """The Rust map and the baseline timed over the same stretch of time.
+
+    The baseline map runs in ``blocks`` blocks of rows of the grid; one Rust map runs
+    before the first block and after each one.
+
+    Returns
+    -------
+    rust_walls, rust_cpus : list of float
+        Wall and CPU time (all threads) of each of the ``blocks + 1`` Rust maps [s].
+    vcr : ndarray, shape (n, n)
+        The Rust map (the last run) [m/s].
+    t_base : float
+        Wall time of the baseline, all blocks together [s].
+    vb : ndarray, shape (n, n)
+        The baseline map, its blocks put together [m/s].
+    """
+    a = axis(n)
+    walls, cpus = [], []
+    vcr = np.empty((n, n))
+
+    def one_rust_map() -> None:
+        nonlocal vcr
+        wall, cpu, vcr = timed(lambda: rust_map(n), repeats=1)
+        walls.append(wall)
+        cpus.append(cpu)
+
+    one_rust_map()
+    t_base, parts = 0.0, []
+    for rows in np.array_split(np.arange(n), min(blocks, n)):
+        t, _, part = timed(functools.partial(baseline, a[rows], a, n_speeds), repeats=1)
+        t_base += t
+        parts.append(part)
+        one_rust_map()
+    return walls, cpus, vcr, t_base, np.vstack(parts)
+
+
 def bench_map(
     n: int,
     skip_above: int,
     n_speeds: int,
     threads: int,
+    blocks: int,
     child: tuple[float, float, FloatArray, float, float] | None = None,
 ) -> None:
     """Times one map size and prints its block of results.
 
     ``child`` is the result of :func:`rust_map_in_child` for sizes above 200 (run before
-    anything else, see :func:`main`); sizes up to 200 are timed here, median of 3.
+    anything else, see :func:`main`); where the baseline runs in full, the two are timed
+    interleaved (:func:`interleaved`); otherwise the Rust map is timed here, median of 3.
     """
     points = n * n
     rss_note = ""
-    if child is None:
-        t_rust, cpu_rust, vcr = timed(lambda: rust_map(n), repeats=3)
-        runs = "median of 3"
-    else:
+    a = axis(n)
+    full_baseline = n <= skip_above
+    if child is not None:
         t_rust, cpu_rust, vcr, rss_before, rss_peak = child
         runs = "1 run, child process"
         rss_note = (
@@ -193,10 +244,22 @@ def bench_map(
             f"process; {rss_before:.1f} MiB after imports; the output is "
             f"{vcr.nbytes / 2**20:.1f} MiB)"
         )
-    a = axis(n)
-    if n <= skip_above:
-        t_base, _, vb = timed(lambda: baseline(a, a, n_speeds), repeats=1)
-        base_label = f"{t_base:10.2f} s (1 run)"
+    elif full_baseline:
+        walls, cpus, vcr, t_base, vb = interleaved(n, n_speeds, blocks)
+        t_rust, cpu_rust = statistics.median(walls), statistics.median(cpus)
+        runs = (
+            f"median of {len(walls)} runs interleaved with the baseline's {len(walls) - 1} "
+            f"blocks; range {min(walls):.3f}-{max(walls):.3f} s"
+        )
+    else:
+        t_rust, cpu_rust, vcr = timed(lambda: rust_map(n), repeats=3)
+        runs = "median of 3"
+    if full_baseline:
+        if child is None:
+            base_label = f"{t_base:10.2f} s (1 run, in {min(blocks, n)} blocks of rows)"
+        else:
+            t_base, _, vb = timed(lambda: baseline(a, a, n_speeds), repeats=1)
+            base_label = f"{t_base:10.2f} s (1 run)"
         agree = f"{100 * agreement(vcr, vb):.3f} % of {points} points"
     else:
         idx = sub_indices(n)
@@ -279,6 +342,12 @@ def main() -> None:
         default=bm.DEFAULT_N_SPEEDS,
         help=f"baseline speed-grid size (default {bm.DEFAULT_N_SPEEDS})",
     )
+    parser.add_argument(
+        "--blocks",
+        type=int,
+        default=8,
+        help="blocks of rows the full baseline runs in, a Rust map between each two (default 8)",
+    )
     parser.add_argument("--rust-map-child", nargs=2, metavar=("N", "OUT"), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.rust_map_child:
@@ -303,7 +372,7 @@ def main() -> None:
     children = {n: rust_map_in_child(n) for n in sizes if n > 200}
     rust_map(4)  # warm-up: thread pool, first-call costs
     for n in sizes:
-        bench_map(n, args.skip_baseline_above, args.n_speeds, threads, children.get(n))
+        bench_map(n, args.skip_baseline_above, args.n_speeds, threads, args.blocks, children.get(n))
     bench_eigen(threads)
     print(f"\npeak RSS of this process (all of the above but child runs): {maxrss_mib():.1f} MiB")
 
