@@ -199,23 +199,15 @@ def interleaved(
         The baseline map, its blocks put together [m/s].
     """
     a = axis(n)
-    walls, cpus = [], []
-    vcr = np.empty((n, n))
-
-    def one_rust_map() -> None:
-        nonlocal vcr
-        wall, cpu, vcr = timed(lambda: rust_map(n), repeats=1)
-        walls.append(wall)
-        cpus.append(cpu)
-
-    one_rust_map()
+    rust = [timed(lambda: rust_map(n), repeats=1)]
     t_base, parts = 0.0, []
     for rows in np.array_split(np.arange(n), min(blocks, n)):
         t, _, part = timed(functools.partial(baseline, a[rows], a, n_speeds), repeats=1)
         t_base += t
         parts.append(part)
-        one_rust_map()
-    return walls, cpus, vcr, t_base, np.vstack(parts)
+        rust.append(timed(lambda: rust_map(n), repeats=1))
+    walls, cpus, maps = zip(*rust, strict=True)
+    return list(walls), list(cpus), maps[-1], t_base, np.vstack(parts)
 
 
 def bench_map(
@@ -251,13 +243,12 @@ def bench_map(
             f"median of {len(walls)} runs interleaved with the baseline's {len(walls) - 1} "
             f"blocks; range {min(walls):.3f}-{max(walls):.3f} s"
         )
+        base_label = f"{t_base:10.2f} s (1 run, in {len(walls) - 1} blocks of rows)"
     else:
         t_rust, cpu_rust, vcr = timed(lambda: rust_map(n), repeats=3)
         runs = "median of 3"
     if full_baseline:
-        if child is None:
-            base_label = f"{t_base:10.2f} s (1 run, in {min(blocks, n)} blocks of rows)"
-        else:
+        if child is not None:  # the interleaved timing above did not run
             t_base, _, vb = timed(lambda: baseline(a, a, n_speeds), repeats=1)
             base_label = f"{t_base:10.2f} s (1 run)"
         agree = f"{100 * agreement(vcr, vb):.3f} % of {points} points"
