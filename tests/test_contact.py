@@ -104,8 +104,8 @@ def test_contact_patch_equals_reference_on_random_cases(hertz: str) -> None:
 
 def test_random_cases_cover_both_ellipse_orientations() -> None:
     """The sample has rail head radii on both sides of the wheel radius, and the longer
-    semi-axis lies along the smaller relative curvature (MODEL_NOTES): a > b exactly when
-    the rolling curvature 1/r_w is the smaller one, i.e. r_rail < r_w."""
+    semi-axis lies along the smaller relative curvature (docs/model.md, "Contact geometry"):
+    a > b exactly when the rolling curvature 1/r_w is the smaller one, i.e. r_rail < r_w."""
     longer_in_rolling = []
     for Q, r_w, r_rail, E, nu, yaw in CONTACTS:
         c = br.contact_patch(Q, r_w, r_rail, E, nu, yaw=yaw)
@@ -365,7 +365,8 @@ def test_linearised_creep_is_the_centred_contact_patch() -> None:
 
 
 def test_shabana_fit_gives_larger_creep_coefficients() -> None:
-    """MODEL_NOTES / default_bogie.toml: the Shabana fit gives about 5 % more."""
+    """The Shabana fit gives larger coefficients than exact Hertz (docs/model.md, "The default
+    contact": 6.3 % more lateral creep; default_bogie.toml says about 5 %)."""
     p = BogieParams()
     exact = br.linearised_creep(p, "exact")
     fit = br.linearised_creep(p, "shabana")

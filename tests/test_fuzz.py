@@ -1,4 +1,4 @@
-"""Runs the atheris fuzz target tests/fuzz/fuzz_api.py for a bounded time (issue 6 item 4).
+"""Runs the atheris fuzz target tests/fuzz/fuzz_api.py for a bounded time.
 
 ``BOGIE_FUZZ_SECONDS`` sets the time (default 60 s; 0 skips). The fuzzer runs in a
 subprocess, so a crash of the interpreter (an abort, a segfault) fails this test instead of

@@ -1,4 +1,4 @@
-"""Parameter files (issue 6 item 7): garbage, truncated, wrongly typed and unknown keys give
+"""Parameter files: garbage, truncated, wrongly typed and unknown keys give
 an error naming the file and the line or key at fault; nothing in a file is executed.
 
 The single cases are rows of docs/errors.md (tests/test_refusals.py); these sweep them.

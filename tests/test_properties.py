@@ -1,4 +1,4 @@
-"""Property-based tests over the whole parameter space (issue 6 item 3).
+"""Property-based tests over the whole parameter space.
 
 Every parameter is drawn over its full allowed domain (``BogieParams.info(name).allowed``):
 a parameter allowed to be 0 is 0 in about one draw in six, otherwise any parameter is its

@@ -1,4 +1,4 @@
-"""The refusal table of docs/errors.md, row by row (issue 6 item 1).
+"""The refusal table of docs/errors.md, row by row.
 
 Each row of ``REFUSED`` is one input that a public function or CLI command refuses: the
 callable, its arguments, the exception type and a regex the message must contain (the

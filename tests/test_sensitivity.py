@@ -1,4 +1,4 @@
-"""Exact critical-speed sensitivities (issue 7 item 1) against finite differences.
+"""Exact critical-speed sensitivities against finite differences.
 
 The reference is independent of the method under test: central differences of
 ``critical_speed`` (the exact Hopf-pencil critical speed, no eigenvectors involved) and of
@@ -11,7 +11,7 @@ worst disagreements on these sets are ~1e-5 relative at h = 1e-5, ~2e-6 at h = 1
 ~2e-4 at h = 1e-3 (truncation). Richardson's extrapolation of the steps h and 2h,
 ``(4 D(h) - D(2h)) / 3``, removes the h^2 term: at h = 1e-3 the truncation is ~h^4 = 1e-12
 and the noise ~1e-8, and the measured worst disagreements are 6e-8 (V_cr) and 4e-7 (f)
-relative (python docs/sensitivity_check.py). The test demands 1e-5 relative (the issue's
+relative (python docs/sensitivity_check.py). The test demands 1e-5 relative (the required
 bound) wherever the elasticity is not negligible (``|p / V_cr dV_cr/dp| >= 1e-3``) and
 1e-7 in elasticity units elsewhere.
 """
@@ -336,7 +336,7 @@ def test_cli_json_and_options(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_critical_mode_phase_against_numpy_eigenvectors() -> None:
-    # issue 7 item 2: the phase statement of which wheelset moves first, checked against
+    # The phase statement of which wheelset moves first, checked against
     # an eigenvector from numpy.linalg.eig of A(V_cr) (not the core's inverse iteration).
     for p in [br.BogieParams(), *random_param_sets(31, 6)]:
         mode = br.critical_mode(p)

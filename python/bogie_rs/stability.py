@@ -135,8 +135,8 @@ def critical_speed(
 ) -> float:
     """The critical (hunting) speed: the lowest speed at which the bogie becomes unstable.
 
-    Definition (MODEL_NOTES): the infimum of the speeds in (0, v_max] at which some
-    eigenvalue of ``A(V)`` has a positive real part.
+    Definition (docs/model.md, "Critical speed"): the infimum of the speeds in (0, v_max]
+    at which some eigenvalue of ``A(V)`` has a positive real part.
 
     Parameters
     ----------

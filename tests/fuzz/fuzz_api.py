@@ -1,5 +1,5 @@
 """Atheris fuzz target over the Rust entry points (through bogie_rs._core, bypassing the
-Python checks) and the TOML parameter-file loader (issue 6 item 4).
+Python checks) and the TOML parameter-file loader.
 
 Run: ``python tests/fuzz/fuzz_api.py -max_total_time=60 [corpus dir]`` (tests/test_fuzz.py
 does, in CI). An input fails ("crash") if any call raises anything but the documented

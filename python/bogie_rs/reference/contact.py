@@ -6,8 +6,8 @@ Reference ("oracle") implementation of section 4 of
     linear theory from the perspective of hunting instability", Railway
     Engineering no. 14, pp. 87-98, 2021, doi:10.47072/demiryolu.860789
 
-(eqs 11-14), read as ``MODEL_NOTES.md`` prescribes where the paper is wrong or
-silent:
+(eqs 11-14), read as docs/model.md ("Kalker's linear theory on a Hertz ellipse")
+describes where the paper is wrong or silent:
 
 * eq 14 carries a factor 2 on the cross term (the standard Hertz formula);
 * the spin creep coefficient is ``f23 = G (a b)^(3/2) C23`` (the paper's
@@ -597,7 +597,7 @@ def contact_patch(
 ) -> dict[str, float]:
     """Hertz contact ellipse and Kalker creep coefficients of one wheel on the rail.
 
-    Geometry (MODEL_NOTES): the wheel is a pure cone, rolling radius
+    Geometry (docs/model.md, "Contact geometry"): the wheel is a pure cone, rolling radius
     ``wheel_radius`` and transverse curvature 0; the rail is straight (rolling
     curvature 0) with transverse head radius ``rail_head_radius``.
 
@@ -651,7 +651,7 @@ def contact_patch(
     K3 = 0.5 * (rho_w + rho_w_t + rho_r + rho_r_t)  # eq 12
     d_w = rho_w - rho_w_t
     d_r = rho_r - rho_r_t
-    # Eq 14 with the factor 2 on the cross term (MODEL_NOTES).
+    # Eq 14 with the factor 2 on the cross term (docs/model.md, "Contact geometry").
     K4 = 0.5 * math.sqrt(max(d_w**2 + d_r**2 + 2.0 * d_w * d_r * math.cos(2.0 * yaw), 0.0))
     theta = hertz_theta(K3, K4)
     m, n = hertz_mn(theta, hertz)

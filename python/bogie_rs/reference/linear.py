@@ -501,7 +501,7 @@ def max_real_part(p: BogieParameters, V: float) -> float:
 
 
 # ---------------------------------------------------------------------------
-# Critical speed and stability intervals (section 4, MODEL_NOTES)
+# Critical speed and stability intervals (section 4; docs/model.md, "Critical speed")
 # ---------------------------------------------------------------------------
 
 

@@ -6,7 +6,7 @@ Reference ("oracle") implementation, in plain NumPy, of the "nonlinear model" of
     linear theory from the perspective of hunting instability", Railway
     Engineering no. 14, pp. 87-98, 2021, doi:10.47072/demiryolu.860789
 
-read as ``MODEL_NOTES.md`` prescribes: eqs 1-4 with the creep forces
+read as docs/model.md describes ("State dependence"): eqs 1-4 with the creep forces
 
     U_i = f11,i xi_x,i ,    S_i = f22,i xi_y,i + f23,i xi_s,i
 
@@ -100,7 +100,7 @@ def _as_vector(x: ArrayLike, n: int, name: str) -> FloatArray:
 
 
 def wheel_radii(p: KalkerBogieParameters, q: ArrayLike) -> FloatArray:
-    """Rolling radii of the four wheels of the coned wheelsets (MODEL_NOTES).
+    """Rolling radii of the four wheels of the coned wheelsets (eq 5; docs/model.md).
 
     Parameters
     ----------

@@ -1,5 +1,5 @@
-//! Hertz's coefficients m and n of the contact ellipse (eqs 11-14, with MODEL_NOTES'
-//! correction of eq 14).
+//! Hertz's coefficients m and n of the contact ellipse (eqs 11-14, with eq 14 corrected as
+//! docs/model.md, "Contact geometry", describes).
 //!
 //! With `A <= B` the relative curvatures (`A + B = K3` of eq 12, `B - A = K4` of the
 //! corrected eq 14), the semi-axes are `m c` (along the direction of `A`) and `n c`, with
@@ -158,8 +158,8 @@ pub fn mn_of<T: Real>(method: HertzMethod, ratio: T) -> Result<(T, T)> {
     }
 }
 
-/// Shabana's fit constants (`../shared/data/shabana_fit_constants.csv`, shipped with the
-/// Python package).
+/// Shabana's fit constants (`python/bogie_rs/data/shabana_fit_constants.csv`, shipped with
+/// the Python package).
 const SHABANA_CSV: &str = include_str!("../../../python/bogie_rs/data/shabana_fit_constants.csv");
 
 /// The constants `A_m, B_m, C_m, D_m, A_n, B_n, C_n, D_n` of eq 13.

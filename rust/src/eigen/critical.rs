@@ -2,7 +2,7 @@
 //!
 //! With `u = 1/V` the state matrix is affine, `A = A0 + u A1`, so stability can only change
 //! where an eigenvalue pair `lambda_i + lambda_j = 0` sits on the imaginary axis (Hopf
-//! points; MODEL_NOTES). Those speeds are the real roots of
+//! points; docs/model.md, "Critical speed"). Those speeds are the real roots of
 //! `det(2A (.) I) = 0`, where `2A (.) I` is the bialternate product (Guckenheimer, Myers &
 //! Sturmfels 1997), whose eigenvalues are the sums `lambda_i + lambda_j, i < j`. Because the
 //! bialternate product is linear in `A`, `V L(A(V)) = V L0 + L1` is a 28 x 28 matrix pencil
@@ -85,8 +85,8 @@ pub struct StabilityAnalysis {
 }
 
 impl StabilityAnalysis {
-    /// The critical speed (MODEL_NOTES): the start of the first unstable interval; 0 if
-    /// unstable at arbitrarily low speed, infinity if stable up to `v_max`. m/s.
+    /// The critical speed (docs/model.md, "Critical speed"): the start of the first unstable
+    /// interval; 0 if unstable at arbitrarily low speed, infinity if stable up to `v_max`. m/s.
     pub fn critical_speed(&self) -> f64 {
         self.intervals.first().map_or(f64::INFINITY, |iv| iv.0)
     }

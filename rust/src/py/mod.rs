@@ -46,7 +46,7 @@ fn linear_model(
 
 /// A NonFiniteError unless every value is finite: valid parameters whose combination
 /// overflows double precision (e.g. `k_y = 1e308`, `l = 1e200`) are refused here instead of
-/// passing infinities on (issue 6 item 2).
+/// passing infinities on.
 fn finite<'a>(what: &str, mut values: impl Iterator<Item = &'a f64>) -> Result<()> {
     if values.all(|x| x.is_finite()) {
         return Ok(());
