@@ -97,6 +97,7 @@ MP = "bogie-rs map"
 PA = "bogie-rs params"
 PP = "bogie-rs paper"
 SE = "bogie-rs sensitivities"
+SM = "bogie-rs simulate"
 SENS = "bogie_rs.sensitivities"
 VMAX = r"v_max = {} is invalid: it must be finite(?: and > 0)? \(m/s\)"
 CONTACT = r"contact = 'x' is invalid: it must be one of 'simplified', 'kalker'"
@@ -583,9 +584,16 @@ REFUSED: list[Any] = [
         ("critical-speed", "--params", f"{TMP}/missing.toml"), None, CliExit,
         r"exit 2: bogie-rs: error: .*No such file or directory: '.*missing\.toml'"),
     row(CS, "--contact unknown", bogie_rs_cli, ("critical-speed", "--contact", "x"), None,
-        CliExit, r"exit 2: .*argument --contact: invalid choice: 'x' \(choose from"),
+        CliExit, r"exit 2: bogie-rs: error: " + CONTACT),
     row(CS, "--hertz unknown", bogie_rs_cli, ("critical-speed", "--hertz", "x"), None, CliExit,
-        r"exit 2: .*argument --hertz: invalid choice: 'x' \(choose from"),
+        r"exit 2: bogie-rs: error: " + HERTZ),
+    row(CS, "--hertz without --contact kalker", bogie_rs_cli,
+        ("critical-speed", "--hertz", "shabana"), None, CliExit,
+        r"exit 2: bogie-rs: error: --hertz shabana: the Hertz coefficients belong to Kalker's"),
+    row(CS, "--set of a speed", bogie_rs_cli, ("critical-speed", "--set", "V=50"), None,
+        CliExit, r"exit 2: bogie-rs: error: unknown parameter name\(s\) 'V' in --set; known "
+        r"parameters: m_f, .*; the speed is not a parameter of the bogie: this command "
+        r"searches every speed up to --v-max V \(m/s\)"),
     row(CS, "numerical failure", bogie_rs_cli,
         ("critical-speed", *(a for k in JORDAN_ZEROS for a in ("--set", f"{k}=0"))), None,
         CliExit, r"exit 3: bogie-rs: numerical failure: finding a regular shift of the Hopf"),
@@ -608,7 +616,8 @@ REFUSED: list[Any] = [
         ("map", "--x", "k_x:0:2:2:log", "--y", "k_y:1:2:2"), None, CliExit,
         r"exit 2: bogie-rs: error: --x 'k_x:0:2:2:log': a log axis needs START and STOP > 0"),
     row(MP, "--x unknown name", bogie_rs_cli, ("map", "--x", "kx:1:2:2", "--y", "k_y:1:2:2"),
-        None, CliExit, r"exit 2: bogie-rs: error: unknown parameter name 'kx' for x_values"),
+        None, CliExit, r"exit 2: bogie-rs: error: unknown parameter name\(s\) 'kx' \(did you "
+        r"mean 'k_x'\?\) in --x; known parameters: m_f"),
     row(MP, "--x and --y the same", bogie_rs_cli,
         ("map", "--x", "k_x:1:2:2", "--y", "k_x:1:2:2"), None, CliExit,
         r"exit 2: bogie-rs: error: x_name and y_name must differ, got 'k_x' twice"),
@@ -623,10 +632,36 @@ REFUSED: list[Any] = [
         r"exit 2: bogie-rs: error: v_max = -1\.0 is invalid: it must be finite and > 0"),
     row(MP, "--x missing", bogie_rs_cli, ("map", "--y", "k_y:1:2:2"), None, CliExit,
         r"exit 2: .*the following arguments are required: --x"),
+    row(SM, "--speed 0", bogie_rs_cli, ("simulate", "--speed", "0"), None, CliExit,
+        r"exit 2: bogie-rs: error: --speed: V = 0\.0 is invalid: it must be finite and > 0"),
+    row(SM, "--speed missing", bogie_rs_cli, ("simulate",), None, CliExit,
+        r"exit 2: .*the following arguments are required: --speed"),
+    row(SM, "--method analytic with --contact kalker", bogie_rs_cli,
+        ("simulate", "--speed", "60", "--method", "analytic", "--contact", "kalker"), None,
+        CliExit, r"exit 2: bogie-rs: error: method = \"analytic\" is invalid with contact = "),
+    row(SM, "--x0 not 8 numbers", bogie_rs_cli, ("simulate", "--speed", "60", "--x0", "1,2"),
+        None, CliExit, r"exit 2: bogie-rs: error: x0 must have shape \(8,\)"),
+    row(SM, "--rtol without --method dopri5", bogie_rs_cli,
+        ("simulate", "--speed", "60", "--rtol", "1e-6"), None, CliExit,
+        r"exit 2: bogie-rs: error: --rtol: the tolerances and the step cap belong to --method "
+        r"dopri5"),
+    row(SM, "--out unknown suffix", bogie_rs_cli,
+        ("simulate", "--speed", "60", "--out", f"{TMP}/r.txt"), None, CliExit,
+        r"exit 2: bogie-rs: error: --out '.*r\.txt': the file name must end in \.csv or \.npz"),
+    row(SM, "response blew up", bogie_rs_cli,
+        ("simulate", "--speed", "65", "--t-end", "20", "--dt", "1e-2", "--contact", "kalker"),
+        None, CliExit, r"exit 3: bogie-rs: numerical failure: non-finite value in the contact "
+        r"geometry: wheelset yaw .* rad is beyond pi/4"),
+    row(PA, "--contact", bogie_rs_cli, ("params", "--contact", "kalker"), None, CliExit,
+        r"exit 2: .*--contact is not an option of bogie-rs params: a parameter set does not "
+        r"depend on the contact law"),
     row(PA, "--default with --set", bogie_rs_cli, ("params", "--default", "--set", "k_x=1"),
         None, CliExit, r"exit 2: bogie-rs: error: --default .* excludes --params and --set"),
     row(PA, "--set out of range", bogie_rs_cli, ("params", "--set", "k_x=-1"), None, CliExit,
         r"exit 2: bogie-rs: error: " + KX_RANGE),
+    row(PP, "--contact", bogie_rs_cli, ("paper", "--out", TMP, "--contact", "kalker"), None,
+        CliExit, r"exit 2: .*--contact is not an option of bogie-rs paper: the report computes "
+        r"the simplified and the Kalker contact side by side"),
     row(PP, "--out missing", bogie_rs_cli, ("paper",), None, CliExit,
         r"exit 2: .*the following arguments are required: --out"),
     row(PP, "--format empty", bogie_rs_cli, ("paper", "--out", TMP, "--format", ","), None,
