@@ -39,6 +39,7 @@ from .maps import stability_map
 from .model import STATE_NAMES, STATE_UNITS, eigenvalues, modal_properties
 from .params import PARAMETERS, BogieParams, _unknown_name_error
 from .sensitivity import sensitivities
+from .simulate import _ALIASES as _METHOD_ALIASES
 from .simulate import DEFAULT_X0, METHODS, Simulation, simulate
 from .stability import DEFAULT_V_MAX, critical_mode, hopf_points, stability_intervals
 
@@ -381,10 +382,7 @@ def _cmd_eigen(args: argparse.Namespace) -> int:
         ]
         _print_json({**_law_json(law), "params": p.to_dict(), "speeds": rows})
         return 0
-    print(
-        "eigenvalues of A(V) (eq 15), one line per mode (conjugate pairs shown once, Im >= 0), "
-        + _law_text(**law)
-    )
+    _print_header(args, "eigenvalues of A(V) (eq 15), one line per mode (Im >= 0)")
     print(
         f"{'V (m/s)':>9} {'V (km/h)':>9} {'Re (1/s)':>12} {'Im (1/s)':>12} {'f (Hz)':>9} "
         f"{'zeta (-)':>10}"
@@ -433,10 +431,11 @@ def _cmd_map(args: argparse.Namespace) -> int:
         )
         return 0
     finite = m.vcr[np.isfinite(m.vcr) & (m.vcr > 0)]
+    _print_header(args, "stability map, the exact V_cr at every grid point")
     print(
-        f"stability map: {x_name} ({len(x)} values, {x[0]:g} .. {x[-1]:g}) x "
+        f"grid: {x_name} ({len(x)} values, {x[0]:g} .. {x[-1]:g}) x "
         f"{y_name} ({len(y)} values, {y[0]:g} .. {y[-1]:g}), {m.vcr.size} points in "
-        f"{elapsed:.3f} s, {_law_text(**law)}"
+        f"{elapsed:.3f} s"
     )
     if finite.size:
         lo, hi = float(finite.min()), float(finite.max())
@@ -652,7 +651,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     method = args.method
     tolerances = {"--rtol": args.rtol, "--atol": args.atol, "--max-steps": args.max_steps}
     given = [flag for flag, value in tolerances.items() if value is not None]
-    if given and method not in ("dopri5", "RK45", "rk45"):
+    if given and _METHOD_ALIASES.get(method, method) != "dopri5":
         raise ValueError(
             f"{', '.join(given)}: the tolerances and the step cap belong to --method dopri5 "
             f"(adaptive); --method {method} takes fixed steps of --dt"
@@ -744,10 +743,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         )
     else:
         print(f"  {steps} steps of {args.dt:g} s")
-    start = ", ".join(
+    nonzero = [
         f"{n} = {v:g} {u}" for n, v, u in zip(STATE_NAMES, sim.y[0], STATE_UNITS, strict=True) if v
-    )
-    print(f"initial state: {start or 'at rest, centred'} (others 0)")
+    ]
+    rest = " (others 0)" if 0 < len(nonzero) < len(STATE_NAMES) else ""
+    print(f"initial state: {', '.join(nonzero) or 'at rest, centred'}{rest}")
     for name in ("y_f", "y_r"):
         k = peak_at[name]
         print(f"peak |{name}| = {peaks[name][k]:.4e} m at t = {sim.t[k]:.3f} s")
