@@ -495,8 +495,9 @@ def plot_eigenvalues(
 
     Returns
     -------
-    matplotlib Axes, or numpy.ndarray of three Axes for ``kind="all"``
-        Mode lines carry the label ``"mode k"`` and hold, as ``ydata``, the values of
+    matplotlib Axes or numpy.ndarray
+        The Axes drawn on; for ``kind="all"`` an array of the three. Mode lines carry
+        the label ``"mode k"`` and hold, as ``ydata``, the values of
         column ``k - 1`` of the shown modes of :func:`track_modes` (entries with
         ``Im < 0`` are NaN: each conjugate pair is drawn once).
 
