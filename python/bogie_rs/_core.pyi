@@ -29,6 +29,7 @@ __all__ = [
     "mode_shape",
     "param_table",
     "sensitivities",
+    "simd_kernels",
     "simulate",
     "stability_analysis",
     "state_matrix",
@@ -156,6 +157,9 @@ def simulate(
     max_steps: int,
 ) -> tuple[npt.NDArray[np.float64], tuple[int, int, int]]:
     """((n_steps + 1, 8) states on t_k = k dt, (accepted, rejected, evaluations))."""
+
+def simd_kernels() -> str:
+    """The Rust kernels in use: "avx2" or "portable" (no AVX2, or BOGIE_RS_PORTABLE set)."""
 
 def _force_panic() -> None:
     """Panics in Rust on purpose (tests the panic barrier)."""

@@ -11,8 +11,11 @@
 //! the portable loops' (no fused multiply-add is used), in the same order, so the results
 //! are bitwise those of the portable code (tested in `hqr`).
 //!
-//! `available()` decides once per call site whether the processor has AVX2; everything else
-//! takes the portable loops.
+//! [`available()`] is the one dispatch decision: the kernels run where the processor has
+//! AVX2 and the environment variable `BOGIE_RS_PORTABLE` does not force the portable loops
+//! (see [`portable_forced`]); everything else takes the portable loops. Every AVX2 path of
+//! the crate (these kernels, `critical::equilibrate`, `critical::lu_solve`,
+//! `hqr::balance_lockstep`) asks it.
 
 /// Four interleaved row-major 16 x 16 matrices, entry by entry.
 pub(crate) type Lanes = [[f64; 4]; 256];
@@ -25,9 +28,37 @@ pub(crate) fn four<T: std::any::Any, U: std::any::Any>(x: &mut T) -> &mut U {
         .expect("four lanes")
 }
 
-/// Whether the kernels can run on this processor (x86-64 with AVX2).
+/// The environment variable that forces the portable loops (`BOGIE_RS_PORTABLE=1`).
+pub const PORTABLE_VAR: &str = "BOGIE_RS_PORTABLE";
+
+/// Whether a value of [`PORTABLE_VAR`] forces the portable loops. Leading and trailing
+/// white space and letter case are ignored. Unset, empty, `0`, `false`, `no` and `off` do
+/// not force them; `1`, `true`, `yes`, `on` and every other value do. An unrecognised value
+/// (say a mistyped `ture`) is taken as a request for the portable loops: they give the
+/// same results, only slower, so honouring it is the safe reading, and
+/// `bogie_rs._core.simd_kernels()` shows which kernels run.
+pub(crate) fn forces_portable(value: Option<&str>) -> bool {
+    match value.map(|v| v.trim().to_ascii_lowercase()) {
+        None => false,
+        Some(v) => !matches!(v.as_str(), "" | "0" | "false" | "no" | "off"),
+    }
+}
+
+/// Whether [`PORTABLE_VAR`] forces the portable loops in this process: read once, at the
+/// first dispatch (a value set later in the same process has no effect).
+pub(crate) fn portable_forced() -> bool {
+    static FORCED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FORCED.get_or_init(|| {
+        let value = std::env::var_os(PORTABLE_VAR);
+        // A value that is not valid Unicode is not one of the "off" spellings: forced.
+        forces_portable(value.as_ref().map(|v| v.to_str().unwrap_or("?")))
+    })
+}
+
+/// Whether the processor has AVX2 (x86-64 only), whatever [`PORTABLE_VAR`] says: the
+/// condition for calling the kernels soundly.
 #[inline]
-pub(crate) fn available() -> bool {
+pub(crate) fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::is_x86_feature_detected!("avx2")
@@ -35,6 +66,24 @@ pub(crate) fn available() -> bool {
     #[cfg(not(target_arch = "x86_64"))]
     {
         false
+    }
+}
+
+/// Whether the AVX2 paths run: the processor has AVX2 and [`PORTABLE_VAR`] does not force
+/// the portable loops. The one dispatch decision of the crate.
+#[inline]
+pub(crate) fn available() -> bool {
+    has_avx2() && !portable_forced()
+}
+
+/// The kernels in use in this process: `"avx2"` (the processor has AVX2 and
+/// [`PORTABLE_VAR`] does not force the portable loops) or `"portable"`. The results are
+/// bitwise the same either way; only the speed differs.
+pub fn simd_kernels() -> &'static str {
+    if available() {
+        "avx2"
+    } else {
+        "portable"
     }
 }
 
@@ -429,7 +478,8 @@ mod avx2 {
 }
 
 /// Safe entry points to the `avx2` kernels, for callers that have checked [`available`]:
-/// each asserts it once more (cached by the standard library) and is unreachable off
+/// each asserts that the processor has AVX2 (cached by the standard library; the tests
+/// below call the kernels directly, whatever [`PORTABLE_VAR`] says) and is unreachable off
 /// x86-64.
 macro_rules! entry {
     ($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*) $(-> $ret:ty)?) => {
@@ -437,7 +487,7 @@ macro_rules! entry {
         pub(crate) fn $name($($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
-                assert!(available(), "AVX2 kernels on a processor without AVX2");
+                assert!(has_avx2(), "AVX2 kernels on a processor without AVX2");
                 // SAFETY: the processor supports AVX2 (asserted just above).
                 unsafe { avx2::$name($($arg),*) }
             }
@@ -536,8 +586,36 @@ mod tests {
     }
 
     #[test]
+    fn which_values_force_the_portable_loops() {
+        for off in [
+            None,
+            Some(""),
+            Some("0"),
+            Some(" false "),
+            Some("No"),
+            Some("OFF"),
+        ] {
+            assert!(!forces_portable(off), "{off:?}");
+        }
+        for on in ["1", "true", "TRUE", " yes", "on", "2", "ture"] {
+            assert!(forces_portable(Some(on)), "{on}");
+        }
+        // The dispatch follows the variable of this process (read once).
+        let value = std::env::var_os(PORTABLE_VAR);
+        let forced = forces_portable(value.as_ref().map(|v| v.to_str().unwrap_or("?")));
+        assert_eq!(portable_forced(), forced);
+        assert_eq!(available(), has_avx2() && !forced);
+        let want = if has_avx2() && !forced {
+            "avx2"
+        } else {
+            "portable"
+        };
+        assert_eq!(simd_kernels(), want);
+    }
+
+    #[test]
     fn the_reflector_is_bitwise_the_portable_one() {
-        if !available() {
+        if !has_avx2() {
             return;
         }
         let mut next = crate::eigen::hqr::tests::uniform(2929);
@@ -608,7 +686,7 @@ mod tests {
 
     #[test]
     fn kernels_are_bitwise_the_portable_loops() {
-        if !available() {
+        if !has_avx2() {
             return; // nothing to compare on this processor
         }
         let mut next = crate::eigen::hqr::tests::uniform(1618);
@@ -640,7 +718,7 @@ mod tests {
     #[test]
     fn the_scans_are_bitwise_the_portable_tests() {
         use crate::eigen::hqr::{negligible, sweep_can_start};
-        if !available() {
+        if !has_avx2() {
             return;
         }
         let mut next = crate::eigen::hqr::tests::uniform(4242);

@@ -18,6 +18,7 @@ use num_complex::Complex64;
 use crate::error::{BogieError, Result};
 
 pub use hqr::balance;
+pub use lanes4::{simd_kernels, PORTABLE_VAR};
 
 /// Sorts eigenvalues by real part (descending), then imaginary part (descending).
 ///

@@ -510,6 +510,13 @@ fn linearised_creep(
     Ok((c.f11, c.f22, c.f23))
 }
 
+/// The Rust kernels in use in this process: "avx2" or "portable" (no AVX2, or the
+/// environment variable BOGIE_RS_PORTABLE forcing the portable loops, read once).
+#[pyfunction]
+fn simd_kernels() -> &'static str {
+    crate::eigen::simd_kernels()
+}
+
 /// Panics inside the Rust core on purpose: tests that a panic arrives as InternalError.
 #[pyfunction]
 fn _force_panic(py: Python<'_>) -> PyResult<()> {
@@ -540,6 +547,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hertz_mn, m)?)?;
     m.add_function(wrap_pyfunction!(kalker_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(linearised_creep, m)?)?;
+    m.add_function(wrap_pyfunction!(simd_kernels, m)?)?;
     m.add_function(wrap_pyfunction!(_force_panic, m)?)?;
     Ok(())
 }
