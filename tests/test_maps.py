@@ -493,7 +493,8 @@ def test_save_csv_round_trips(tmp_path: Path) -> None:
     m.save(path)
     lines = path.read_text().splitlines()
     assert lines[0] == "k_x,k_y,vcr_m_s"
-    assert len(lines) == 1 + m.vcr.size
+    assert len(lines) == 2 + m.vcr.size  # header, the points, the metadata line
+    assert lines[-1].startswith("# bogie_rs StabilityMap format 1; ") and "," not in lines[-1]
     assert any(line.endswith(",inf") for line in lines)
     data = np.loadtxt(path, delimiter=",", skiprows=1)
     assert data.shape == (m.vcr.size, 3)
@@ -504,6 +505,143 @@ def test_save_csv_round_trips(tmp_path: Path) -> None:
     named = np.genfromtxt(path, delimiter=",", names=True)
     assert named.dtype.names == ("k_x", "k_y", "vcr_m_s")
     assert_bitwise_equal(named["vcr_m_s"], m.vcr.ravel())
+
+
+def assert_same_map(loaded: br.StabilityMap, m: br.StabilityMap) -> None:
+    """Every field of ``loaded`` equals ``m``'s: arrays bitwise, metadata exactly."""
+    assert type(loaded) is br.StabilityMap
+    assert_bitwise_equal(loaded.x, m.x)
+    assert_bitwise_equal(loaded.y, m.y)
+    assert_bitwise_equal(loaded.vcr, m.vcr)
+    assert (loaded.x_name, loaded.y_name) == (m.x_name, m.y_name)
+    assert (loaded.contact, loaded.hertz) == (m.contact, m.hertz)
+    assert bits(np.array(loaded.v_max)) == bits(np.array(m.v_max))
+    assert loaded.params == m.params
+    assert_bitwise_equal(loaded.params.to_array(), m.params.to_array())
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".csv"])
+def test_load_gives_back_what_save_wrote(tmp_path: Path, suffix: str) -> None:
+    # inf, 0.0 and 17-digit values (geomspace, a changed base set, a v_max that is not a
+    # short decimal): the .csv's 17 significant digits round-trip every float64 exactly.
+    x_name, x, y_name, y = FIGURE_MAPS[2]
+    p = BogieParams().replace(c_x=2e4, k_s=1.0 / 3.0 * 1e6)
+    m = br.stability_map(p, x_name, x, y_name, y, v_max=250.0 + 1.0 / 7.0)
+    assert np.isinf(m.vcr).any() and (m.vcr == 0.0).any()
+    path = tmp_path / f"map{suffix}"
+    m.save(path)
+    assert_same_map(br.StabilityMap.load(path), m)
+    assert_same_map(br.StabilityMap.load(str(path)), m)
+
+
+def test_load_of_kalker_map_with_one_point_per_axis(tmp_path: Path) -> None:
+    m = br.stability_map(
+        BogieParams(), "k_x", [7e5], "c_y", [1.5e4, 2.5e4], contact="kalker", hertz="shabana"
+    )
+    for suffix in (".npz", ".csv"):
+        m.save(tmp_path / f"m{suffix}")
+        assert_same_map(br.StabilityMap.load(tmp_path / f"m{suffix}"), m)
+
+
+def test_load_reads_npz_written_before_the_format_keys(tmp_path: Path) -> None:
+    """The .npz files of earlier versions (no format, format_version, param_names) load."""
+    m = map_with_both_ends()
+    path = tmp_path / "old.npz"
+    np.savez(
+        path,
+        x=m.x,
+        y=m.y,
+        vcr=m.vcr,
+        x_name=m.x_name,
+        y_name=m.y_name,
+        v_max=m.v_max,
+        contact=m.contact,
+        hertz=m.hertz,
+        params=m.params.to_array(),
+    )
+    assert_same_map(br.StabilityMap.load(path), m)
+
+
+def test_load_refuses_a_csv_without_the_metadata_line(tmp_path: Path) -> None:
+    """A .csv written by earlier versions has no v_max, contact or parameter set."""
+    m = map_with_both_ends()
+    path = tmp_path / "old.csv"
+    m.save(path)
+    lines = path.read_text().splitlines()
+    path.write_text("\n".join(lines[:-1]) + "\n")
+    np.loadtxt(path, delimiter=",", skiprows=1)  # the columns themselves are readable
+    with pytest.raises(ValueError, match=r"old\.csv: no bogie_rs metadata line.*earlier version"):
+        br.StabilityMap.load(path)
+
+
+def test_load_errors_name_the_path_and_what_was_expected(tmp_path: Path) -> None:
+    m = br.stability_map(BogieParams(), "k_x", [5e5, 6e5], "k_y", [5e5, 6e5])
+    missing = tmp_path / "missing.npz"
+    with pytest.raises(ValueError, match=r"missing\.npz: no such file \(expected a bogie_rs"):
+        br.StabilityMap.load(missing)
+    with pytest.raises(FileNotFoundError):  # the same error is a FileNotFoundError too
+        br.StabilityMap.load(missing)
+    with pytest.raises(ValueError, match=r"m\.txt: unknown file type '\.txt'.*\.npz or \.csv"):
+        br.StabilityMap.load(tmp_path / "m.txt")
+    (tmp_path / "d.npz").mkdir()
+    with pytest.raises(ValueError, match=r"d\.npz: not a regular file"):
+        br.StabilityMap.load(tmp_path / "d.npz")
+    text = tmp_path / "text.npz"
+    text.write_text("x,y\n1,2\n")
+    with pytest.raises(ValueError, match=r"text\.npz: not a bogie_rs stability map: not an \.npz"):
+        br.StabilityMap.load(text)
+    single = tmp_path / "single.npz"
+    with open(single, "wb") as f:
+        np.save(f, m.vcr)
+    with pytest.raises(ValueError, match=r"single\.npz: not a bogie_rs stability map: .*single"):
+        br.StabilityMap.load(single)
+    other = tmp_path / "other.npz"
+    np.savez(other, a=np.zeros(3))
+    with pytest.raises(ValueError, match=r"other\.npz: not a bogie_rs stability map: missing 'x'"):
+        br.StabilityMap.load(other)
+    sim = br.simulate(BogieParams(), 30.0, 0.01, 1e-3)
+    for suffix in (".npz", ".csv"):
+        sim.save(tmp_path / f"sim{suffix}")
+        with pytest.raises(
+            ValueError, match=r"sim\..*: not a bogie_rs stability map: .*Simulation"
+        ):
+            br.StabilityMap.load(tmp_path / f"sim{suffix}")
+    foreign = tmp_path / "foreign.csv"
+    foreign.write_text("a,b,c\n1,2,3\n")
+    with pytest.raises(ValueError, match=r"foreign\.csv: no bogie_rs metadata line"):
+        br.StabilityMap.load(foreign)
+
+
+def test_load_refuses_inconsistent_files(tmp_path: Path) -> None:
+    m = br.stability_map(BogieParams(), "k_x", [5e5, 6e5, 7e5], "k_y", [5e5, 6e5])
+    good = tmp_path / "m.csv"
+    m.save(good)
+    lines = good.read_text().splitlines()
+    # a row removed: the count no longer matches nx * ny
+    (tmp_path / "short.csv").write_text("\n".join(lines[:3] + lines[4:]) + "\n")
+    with pytest.raises(ValueError, match=r"short\.csv: .*5 rows, expected nx \* ny = 3 \* 2"):
+        br.StabilityMap.load(tmp_path / "short.csv")
+    # two rows swapped: not an x-major grid
+    swapped = [lines[0], lines[2], lines[1], *lines[3:]]
+    (tmp_path / "swapped.csv").write_text("\n".join(swapped) + "\n")
+    with pytest.raises(ValueError, match=r"swapped\.csv: .*not an x-major grid"):
+        br.StabilityMap.load(tmp_path / "swapped.csv")
+    # a contact law that does not exist, in the .npz
+    bad = tmp_path / "bad.npz"
+    m.save(bad)
+    with np.load(bad) as data:
+        arrays = {k: data[k] for k in data.files}
+    np.savez(bad, **{**arrays, "contact": np.array("magic")})
+    with pytest.raises(ValueError, match=r"bad\.npz: invalid metadata: contact = 'magic'"):
+        br.StabilityMap.load(bad)
+    # a parameter out of range in the stored set
+    np.savez(bad, **{**arrays, "params": -arrays["params"]})
+    with pytest.raises(ValueError, match=r"bad\.npz: the stored parameter set is invalid"):
+        br.StabilityMap.load(bad)
+    # a newer format
+    np.savez(bad, **{**arrays, "format_version": np.array(99)})
+    with pytest.raises(ValueError, match=r"bad\.npz: written by a newer bogie_rs \(format 99\)"):
+        br.StabilityMap.load(bad)
 
 
 @pytest.mark.parametrize("name", ["map.txt", "map", "map.npy"])

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks
-from .model import STATE_NAMES
+from . import _checks, _display
+from .model import STATE_NAMES, STATE_UNITS
 from .params import BogieParams
 from .simulate import Simulation, simulate
 
@@ -17,8 +17,8 @@ __all__ = ["ModelComparison", "compare_models"]
 COORDINATES = STATE_NAMES[:4]
 
 
-@dataclass(frozen=True)
-class ModelComparison:
+@dataclass(frozen=True, repr=False)
+class ModelComparison(_display.Displayed):
     """Two time responses and their difference, per coordinate y_f, y_r, psi_f, psi_r."""
 
     linear: Simulation
@@ -48,6 +48,45 @@ class ModelComparison:
                 f"{self.peak_kalker[k]:14.4e} {rel:8.4f}"
             )
         return "\n".join(lines)
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        t = self.linear.t
+        span = d.span(float(t[0]), float(t[-1])) if len(t) else "no samples"
+        rel = self.relative_peak
+        rel_text = ", ".join(f"{k} {d.num(rel[k])}" for k in COORDINATES if k in rel)
+        units = dict(zip(STATE_NAMES, STATE_UNITS, strict=True))
+        table = d.Table(
+            "linear - kalker, per coordinate",
+            (
+                "coordinate",
+                "RMS diff",
+                "peak diff",
+                "peak |kalker|",
+                "peak diff / peak |kalker|",
+                "unit",
+            ),
+            [
+                (
+                    k,
+                    d.num(self.rms[k]),
+                    d.num(self.peak[k]),
+                    d.num(self.peak_kalker[k]),
+                    d.num(rel[k]) if k in rel else "-",
+                    units[k],
+                )
+                for k in COORDINATES
+            ],
+        )
+        rows = [
+            *d.speed_rows("speed V", self.linear.V, key="V"),
+            d.Row("t", span, "s"),
+            d.Row("samples", str(len(t))),
+            d.Row("method", self.linear.method),
+            d.Row("hertz (Kalker model)", self.kalker.hertz, key="hertz"),
+            d.Row("peak diff / peak |kalker|", rel_text or "-", key="relative peak diff"),
+        ]
+        return d.Summary("ModelComparison", rows, (table,))
 
 
 def compare_models(

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks, _core
+from . import _checks, _core, _display
 from .params import BogieParams
 
 __all__ = [
@@ -27,8 +27,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class ContactPatch:
+@dataclass(frozen=True, repr=False)
+class ContactPatch(_display.Displayed):
     """The Hertz contact ellipse of one wheel and its Kalker creep coefficients."""
 
     a: float
@@ -58,6 +58,24 @@ class ContactPatch:
     def a_over_b(self) -> float:
         """Semi-axis ratio a/b, -."""
         return self.a / self.b
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        rows = [
+            d.Row("semi-axis a (rolling)", d.num(self.a), "m", key="a"),
+            d.Row("semi-axis b (lateral)", d.num(self.b), "m", key="b"),
+            d.Row("a/b", d.num(self.a_over_b), "-", brief=False),
+            d.Row("Hertz m", d.num(self.m), "-", brief=False),
+            d.Row("Hertz n", d.num(self.n), "-", brief=False),
+            d.Row("theta", d.num(self.theta), "rad", brief=False),
+            d.Row("C11", d.num(self.C11), "-", brief=False),
+            d.Row("C22", d.num(self.C22), "-", brief=False),
+            d.Row("C23", d.num(self.C23), "-", brief=False),
+            d.Row("f11", d.num(self.f11), "N"),
+            d.Row("f22", d.num(self.f22), "N"),
+            d.Row("f23", d.num(self.f23), "N m"),
+        ]
+        return d.Summary("ContactPatch", rows)
 
 
 def contact_patch(

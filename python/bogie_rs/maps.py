@@ -14,6 +14,7 @@ result is bitwise the same as the local one.
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence, Sized
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import _checks, _core
+from . import _checks, _core, _display, _files
 from .params import BogieParams
 from .stability import DEFAULT_V_MAX
 
@@ -244,9 +245,14 @@ def critical_speeds(
     return out
 
 
-@dataclass(frozen=True)
-class StabilityMap:
-    """Critical speed over a grid of two parameters (figures 5-10)."""
+@dataclass(frozen=True, repr=False)
+class StabilityMap(_display.Displayed):
+    """Critical speed over a grid of two parameters (figures 5-10).
+
+    ``repr`` is one line (the axes, the V_cr range, how many points are stable) and
+    Jupyter shows a table of the same (``_repr_html_``); :meth:`save` and :meth:`load`
+    write and read the map as ``.npz`` or ``.csv``.
+    """
 
     x_name: str
     """Parameter varied along the first axis."""
@@ -299,9 +305,28 @@ class StabilityMap:
             attrs={"units": "m/s", "v_max_m_s": self.v_max, "contact": self.contact},
         )
 
-    def save(self, path: str | Path) -> None:
-        """Write the map: ``.npz`` (arrays and metadata) or ``.csv`` (one row per point:
-        x, y, V_cr in m/s; ``inf`` written as ``inf``)."""
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the map to a file that :meth:`load` reads back.
+
+        Parameters
+        ----------
+        path : str or path-like
+            ``.npz``: the arrays ``x``, ``y``, ``vcr`` (m/s) and the metadata ``x_name``,
+            ``y_name``, ``v_max`` (m/s), ``contact``, ``hertz``, ``params`` (the base set's
+            values, SI units, in the order of ``param_names``), ``format``,
+            ``format_version``; exact.
+            ``.csv``: a header line ``x_name,y_name,vcr_m_s``, one row per point (x, y in
+            SI units, V_cr in m/s, ``inf`` written as ``inf``; x-major: ``vcr[i, j]`` is
+            row ``i * ny + j``) with 17 significant digits (every float64 exactly), and a
+            last comment line ``# bogie_rs StabilityMap format 1; ...`` with the
+            metadata. Read the columns with ``numpy.loadtxt(path, delimiter=",",
+            skiprows=1)`` or ``pandas.read_csv(path, comment="#")``.
+
+        Raises
+        ------
+        ValueError
+            An unknown suffix (nothing is written).
+        """
         path = Path(path)
         if path.suffix == ".npz":
             np.savez(
@@ -314,15 +339,101 @@ class StabilityMap:
                 v_max=self.v_max,
                 contact=self.contact,
                 hertz=self.hertz,
-                params=self.params.to_array(),
+                **_files.npz_header("StabilityMap", self.params),
             )
         elif path.suffix == ".csv":
             xx, yy = np.meshgrid(self.x, self.y, indexing="ij")
             data = np.column_stack([xx.ravel(), yy.ravel(), self.vcr.ravel()])
             header = f"{self.x_name},{self.y_name},vcr_m_s"
-            np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
+            meta = {
+                "x_name": self.x_name,
+                "y_name": self.y_name,
+                "nx": str(len(self.x)),
+                "ny": str(len(self.y)),
+                "v_max_m_s": repr(float(self.v_max)),
+                "contact": self.contact,
+                "hertz": self.hertz,
+            }
+            footer = _files.footer("StabilityMap", meta, self.params)
+            np.savetxt(
+                path,
+                data,
+                delimiter=",",
+                header=header,
+                footer=footer,
+                comments="",
+                fmt="%.17g",
+            )
         else:
             raise ValueError(f"unknown map file type {path.suffix!r}: use .npz or .csv")
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> StabilityMap:
+        """Read a map written by :meth:`save` (or ``bogie-rs map --out``).
+
+        Parameters
+        ----------
+        path : str or path-like
+            A ``.npz`` or ``.csv`` file. Both give back the map exactly: the arrays
+            bitwise (the ``.csv`` holds 17 significant digits, enough for every float64)
+            and the metadata (axis names, ``v_max`` in m/s, contact, Hertz method, base
+            parameter set). A ``.npz`` written by earlier versions (without
+            ``format``/``param_names``) is read too; a ``.csv`` written by earlier
+            versions is not (it has no metadata line: no ``v_max``, contact or
+            parameter set), and the error says so.
+
+        Returns
+        -------
+        StabilityMap
+            On which :meth:`plot`, :meth:`to_pandas` etc. work as on the original.
+
+        Raises
+        ------
+        ValueError
+            A missing file (a ``FileNotFoundError`` too), an unknown suffix, or a file
+            that is not a bogie_rs stability map (another kind of file or result,
+            missing or inconsistent fields); the message names the path and what was
+            expected.
+        """
+        what = "a bogie_rs stability map"
+        p = _files.existing_file(path, what, (".npz", ".csv"))
+        if p.suffix == ".npz":
+            m = _map_from_npz(p, what)
+        else:
+            m = _map_from_csv(p, what)
+        try:
+            _checks.contact_law(m.contact, m.hertz)
+            _checks.positive("v_max", m.v_max, "m/s")
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{p}: invalid metadata: {exc}") from None
+        if m.vcr.shape != (m.x.size, m.y.size):
+            raise ValueError(
+                f"{p}: not {what}: vcr has shape {m.vcr.shape}, expected "
+                f"({m.x.size}, {m.y.size}) from the axes"
+            )
+        return m
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        v = np.asarray(self.vcr, dtype=np.float64)
+        finite = v[np.isfinite(v) & (v > 0.0)]
+        n = int(v.size)
+        rows = []
+        for axis, name, values in (("x", self.x_name, self.x), ("y", self.y_name, self.y)):
+            a = np.asarray(values, dtype=np.float64)
+            text = f"{a.size} values in {d.array_span(a)}"
+            rows.append(d.Row(f"{axis}: {name}", text, d.unit_of(name), key=name))
+        vcr_range = d.array_span(finite) if finite.size else "none (all inf or 0)"
+        n_zero = int((v == 0.0).sum())
+        rows += [
+            d.Row("V_cr (finite)", vcr_range, "m/s", key="V_cr"),
+            d.Row("stable up to v_max", d.count(int(np.isinf(v).sum()), n), key="stable"),
+            d.Row("unstable at any speed", d.count(n_zero, n), key="unstable", brief=n_zero > 0),
+            d.Row("v_max", d.num(self.v_max), "m/s"),
+            d.Row("contact", d.contact(self.contact, self.hertz)),
+            d.Row("base set", d.params(self.params), brief=False),
+        ]
+        return d.Summary("StabilityMap", rows)
 
     def plot(self, **kwargs: Any) -> Axes:
         """Filled contours of V_cr with labelled iso-speed lines (figures 5-10).
@@ -333,6 +444,70 @@ class StabilityMap:
         from .plotting import plot_stability_map
 
         return plot_stability_map(self, **kwargs)
+
+
+_MAP_KEYS = ("x", "y", "vcr", "x_name", "y_name", "v_max", "contact", "hertz", "params")
+
+
+def _map_from_npz(path: Path, what: str) -> StabilityMap:
+    data = _files.read_npz(path, what)
+    _files.check_npz_kind(data, "StabilityMap", path, what)
+    missing = _files.missing_keys(data, _MAP_KEYS)
+    if missing:
+        hint = "; it looks like a simulation: use Simulation.load" if "t" in data else ""
+        raise ValueError(
+            f"{path}: not {what}: missing {', '.join(repr(k) for k in missing)} "
+            f"(it holds {', '.join(sorted(data)) or 'nothing'}){hint}"
+        )
+    return StabilityMap(
+        _files.string(data, "x_name", path, what),
+        _files.vector(data["x"], "x", path, what),
+        _files.string(data, "y_name", path, what),
+        _files.vector(data["y"], "y", path, what),
+        _files.vector(data["vcr"], "vcr", path, what, ndim=2),
+        _files.real(data, "v_max", path, what),
+        _files.string(data, "contact", path, what),
+        _files.string(data, "hertz", path, what),
+        _files.npz_params(data, path, what),
+    )
+
+
+def _map_from_csv(path: Path, what: str) -> StabilityMap:
+    header = _files.first_line(path)
+    meta = _files.read_footer(path, "StabilityMap", what, header)
+    x_name = _files.footer_str(meta, "x_name", path, what)
+    y_name = _files.footer_str(meta, "y_name", path, what)
+    if header != f"{x_name},{y_name},vcr_m_s":
+        raise ValueError(
+            f"{path}: not {what}: the header {header[:80]!r} does not match the metadata "
+            f"({x_name},{y_name},vcr_m_s expected)"
+        )
+    nx = _files.footer_int(meta, "nx", path, what)
+    ny = _files.footer_int(meta, "ny", path, what)
+    if nx < 1 or ny < 1:
+        raise ValueError(f"{path}: not {what}: nx = {nx}, ny = {ny} in the metadata (>= 1)")
+    data = _files.read_columns(path, 3, what)
+    if data.shape[0] != nx * ny:
+        raise ValueError(
+            f"{path}: not {what}: {data.shape[0]} rows, expected nx * ny = {nx} * {ny}"
+        )
+    x = np.ascontiguousarray(data[::ny, 0])
+    y = np.ascontiguousarray(data[:ny, 1])
+    if not (
+        np.array_equal(data[:, 0], np.repeat(x, ny)) and np.array_equal(data[:, 1], np.tile(y, nx))
+    ):
+        raise ValueError(f"{path}: not {what}: the rows are not an x-major grid of x and y")
+    return StabilityMap(
+        x_name,
+        x,
+        y_name,
+        y,
+        np.ascontiguousarray(data[:, 2].reshape(nx, ny)),
+        _files.footer_real(meta, "v_max_m_s", path, what),
+        _files.footer_str(meta, "contact", path, what),
+        _files.footer_str(meta, "hertz", path, what),
+        _files.footer_params(meta, path, what),
+    )
 
 
 def stability_map(

@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _checks
+from . import _checks, _display
 from .params import BogieParams, _unknown_name_error
 from .sensitivity import SensitivityError, sensitivities
 from .stability import DEFAULT_V_MAX, _analysis
@@ -156,8 +156,8 @@ class ModeSwitch:
         return f"{what} ({self.kind}) {self.where} at {at}: {sides[0]} -> {sides[1]}"
 
 
-@dataclass(frozen=True)
-class OptimisationResult:
+@dataclass(frozen=True, repr=False)
+class OptimisationResult(_display.Displayed):
     """The outcome of :func:`optimise`."""
 
     params: BogieParams
@@ -276,6 +276,39 @@ class OptimisationResult:
             "contact": self.contact,
             "params": self.params.to_dict(),
         }
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        start, best = d.num(self.start_critical_speed), d.num(self.critical_speed)
+        rows = [
+            d.Row("status", self.status),
+            d.Row("V_cr start -> optimum", f"{start} -> {best}", "m/s", key="V_cr"),
+            d.Row("iterations", str(len(self.history) - 1)),
+            d.Row("evaluations", str(self.n_evaluations), brief=False),
+            d.Row("bounded", d.names(self.bounds)),
+            d.Row("on a kink", str(self.on_kink), brief=False),
+            d.Row("saturated (V_cr reaches v_max)", str(self.saturated), brief=False),
+            d.Row("mode switches located", str(len(self.mode_switches)), brief=False),
+            d.Row("v_max", d.num(self.v_max), "m/s", brief=False),
+            d.Row("contact", self.contact, brief=False),
+        ]
+        table = d.Table(
+            "bounded parameters",
+            ("parameter", "start", "optimum", "unit", "bounds", "scale", "active bound"),
+            [
+                (
+                    name,
+                    d.num(getattr(self.start, name)),
+                    d.num(getattr(self.params, name)),
+                    d.unit_of(name),
+                    d.span(lo, hi),
+                    "log" if self.log_scale.get(name) else "linear",
+                    self.active_bounds.get(name) or "-",
+                )
+                for name, (lo, hi) in self.bounds.items()
+            ],
+        )
+        return d.Summary("OptimisationResult", rows, (table,), self.message)
 
 
 def _speed(v: float) -> str:

@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from . import _core
+from . import _core, _display
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -258,6 +258,28 @@ class BogieParams:
             return "BogieParams()  # default set"
         inner = ", ".join(f"{k}={v!r}" for k, v in changed.items())
         return f"BogieParams({inner})"
+
+    def _repr_html_(self) -> str:
+        """HTML table of every parameter (value, unit, description; the default where it
+        differs) for Jupyter and other rich displays."""
+        d = _display
+        changed = d.changed_params(self)
+        table = d.Table(
+            "parameters (SI units)",
+            ("parameter", "value", "unit", "description", "default"),
+            [
+                (
+                    info.name,
+                    d.num(getattr(self, info.name)),
+                    info.unit,
+                    info.description,
+                    d.num(_DEFAULTS[info.name]) if info.name in changed else "",
+                )
+                for info in PARAMETERS
+            ],
+        )
+        rows = [d.Row("changed from the default set", d.names(changed) or "none")]
+        return d.html(d.Summary("BogieParams", rows, (table,)))
 
 
 def _line_of(text: str, key: str) -> str:

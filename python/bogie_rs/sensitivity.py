@@ -20,13 +20,15 @@ from collections.abc import Iterator, Mapping
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Literal, NamedTuple
 
-from . import _checks, _core
+from . import _checks, _core, _display
 from .params import PARAMETERS, BogieParams
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
 __all__ = ["Sensitivities", "SensitivityError", "SensitivityRow", "sensitivities"]
+
+_HTML_ROWS = 8  # rows of the ranked table in the HTML summary (table() has them all)
 
 Reason = Literal[
     "stable",
@@ -215,13 +217,47 @@ class Sensitivities(Mapping[str, float]):
             index=pd.Index([r.name for r in rows], name="parameter"),
         )
 
-    def __repr__(self) -> str:
-        top = ", ".join(f"{r.name}: {r.elasticity:+.3g}" for r in self.ranked()[:3])
-        return (
-            f"Sensitivities(V_cr={self.critical_speed:.6g} m/s, "
-            f"f={self.hunting_frequency:.6g} Hz, contact={self.contact!r}, "
-            f"top elasticities {{{top}}})"
+    def _summary(self) -> _display.Summary:
+        d = _display
+        ranked = self.ranked()
+        top = ", ".join(f"{r.name} {d.num(r.elasticity)}" for r in ranked[:3])
+        table = d.Table(
+            f"largest elasticities ({min(_HTML_ROWS, len(ranked))} of {len(ranked)})",
+            (
+                "parameter",
+                "value",
+                "unit",
+                "dV_cr/dp (m/s per unit)",
+                "elasticity (-)",
+                "df/dp (Hz per unit)",
+            ),
+            [
+                (
+                    r.name,
+                    d.num(r.value),
+                    r.unit,
+                    d.num(r.d_speed),
+                    d.num(r.elasticity),
+                    d.num(r.d_frequency),
+                )
+                for r in ranked[:_HTML_ROWS]
+            ],
         )
+        rows = [
+            *d.speed_rows("V_cr", self.critical_speed),
+            d.Row("hunting frequency", d.num(self.hunting_frequency), "Hz", key="f"),
+            d.Row("contact", d.contact(self.contact, self.hertz)),
+            d.Row("top elasticities", top, key="top elasticities"),
+            d.Row("parameters", d.params(self.params), brief=False),
+        ]
+        return d.Summary("Sensitivities", rows, (table,), "All rows: table() or ranked().")
+
+    def __repr__(self) -> str:
+        return _display.text(self._summary())
+
+    def _repr_html_(self) -> str:
+        """HTML table for Jupyter and other rich displays."""
+        return _display.html(self._summary())
 
 
 def sensitivities(

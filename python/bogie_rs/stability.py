@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 
-from . import _checks, _core
+from . import _checks, _core, _display
 from .params import BogieParams
 
 __all__ = [
@@ -35,8 +35,8 @@ other's (amplitude: ``sqrt(|y|^2 + (s/2)^2 |psi|^2)``, the lateral and longitudi
 at the wheels); otherwise both take part."""
 
 
-@dataclass(frozen=True)
-class HopfPoint:
+@dataclass(frozen=True, repr=False)
+class HopfPoint(_display.Displayed):
     """A speed at which a complex pair of eigenvalues crosses the imaginary axis."""
 
     speed: float
@@ -50,6 +50,16 @@ class HopfPoint:
     def frequency(self) -> float:
         """Frequency of the crossing mode, Hz."""
         return self.eigenvalue.imag / (2.0 * math.pi)
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        rows = [
+            *d.speed_rows("speed", self.speed),
+            d.Row("frequency", d.num(self.frequency), "Hz", key="f"),
+            d.Row("eigenvalue", d.num(self.eigenvalue), "1/s"),
+            d.Row("destabilising", str(self.destabilising)),
+        ]
+        return d.Summary("HopfPoint", rows)
 
 
 def _check_v_max(v_max: object) -> float:
@@ -169,8 +179,8 @@ def critical_speed(
 Lead = Literal["front", "rear", "both"]
 
 
-@dataclass(frozen=True)
-class CriticalMode:
+@dataclass(frozen=True, repr=False)
+class CriticalMode(_display.Displayed):
     """The mode that goes unstable at the critical speed."""
 
     speed: float
@@ -237,6 +247,33 @@ class CriticalMode:
         if self.lead == "both":
             return f"both wheelsets take part (front/rear amplitude ratio {ratio:.2f})"
         return f"the {self.lead} wheelset leads (front/rear amplitude ratio {ratio:.2f})"
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        units = ("m", "m", "rad", "rad")
+        amplitude, phase = self.amplitude, self.phase_deg
+        table = d.Table(
+            "mode shape (largest wheelset amplitude 1)",
+            ("coordinate", "amplitude", "unit", "phase (deg)"),
+            [
+                (name, d.num(amplitude[i]), units[i], d.num(phase[i]))
+                for i, name in enumerate(("y_f", "y_r", "psi_f", "psi_r"))
+                if i < amplitude.size
+            ],
+        )
+        rows = [
+            *d.speed_rows("V_cr", self.speed),
+            d.Row("frequency", d.num(self.frequency), "Hz", key="f"),
+            d.Row("eigenvalue", d.num(self.eigenvalue), "1/s", brief=False),
+            d.Row("lead", self.lead),
+            d.Row("amplitude front", d.num(self.amplitude_front), key="amplitude_front"),
+            d.Row("amplitude rear", d.num(self.amplitude_rear), key="amplitude_rear"),
+            d.Row("rear lag", d.num(self.rear_lag_deg), "deg", key="rear_lag"),
+            d.Row("shape", d.shape(self.shape), brief=False),
+        ]
+        return d.Summary(
+            "CriticalMode", rows, (table,), self.describe() + "; " + self.describe_phase()
+        )
 
 
 def critical_mode(

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _checks, maps
+from . import _checks, _display, maps
 from .errors import NumericalError
 from .params import BogieParams, _unknown_name_error
 from .stability import DEFAULT_V_MAX
@@ -207,8 +207,8 @@ def wilson_interval(count: int, n: int, confidence: float = 0.95) -> tuple[float
     return low, high
 
 
-@dataclass(frozen=True)
-class MonteCarloResult:
+@dataclass(frozen=True, repr=False)
+class MonteCarloResult(_display.Displayed):
     """Critical speeds of randomly scattered parameter sets (:func:`monte_carlo`)."""
 
     vcr: np.ndarray
@@ -329,6 +329,54 @@ class MonteCarloResult:
         data = {name: np.asarray(v) for name, v in self.samples.items()}
         data["vcr_m_s"] = self.vcr
         return pd.DataFrame(data, index=pd.RangeIndex(self.n, name="sample"))
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        v = np.asarray(self.vcr, dtype=np.float64)
+        finite = v[np.isfinite(v)]
+        rows = [
+            d.Row("samples", str(self.n), key="n"),
+            d.Row("seed", str(self.seed)),
+            d.Row("varied", d.names(self.distributions)),
+        ]
+        if self.n:
+            q05, q50, q95 = self.quantiles((0.05, 0.5, 0.95))
+            rows += [
+                d.Row("V_cr median", d.num(q50), "m/s"),
+                d.Row("V_cr 5 % to 95 % quantiles", d.span(q05, q95), "m/s", key="V_cr 5-95 %"),
+            ]
+        if finite.size:
+            sd = float(finite.std(ddof=1)) if finite.size > 1 else 0.0
+            rows += [
+                d.Row(
+                    "V_cr mean (finite samples)", d.num(float(finite.mean())), "m/s", brief=False
+                ),
+                d.Row("V_cr sd (finite samples)", d.num(sd), "m/s", brief=False),
+                d.Row("V_cr min, max (finite samples)", d.array_span(finite), "m/s", brief=False),
+            ]
+        n_zero = int((v == 0.0).sum())
+        rows += [
+            d.Row(
+                "stable up to v_max",
+                d.count(int(np.isinf(v).sum()), self.n, "samples"),
+                key="stable",
+            ),
+            d.Row(
+                "unstable at any speed",
+                d.count(n_zero, self.n, "samples"),
+                key="unstable",
+                brief=n_zero > 0,
+            ),
+            d.Row("v_max", d.num(self.v_max), "m/s", brief=False),
+            d.Row("contact", d.contact(self.contact, self.hertz)),
+            d.Row("base set", d.params(self.params), brief=False),
+        ]
+        table = d.Table(
+            "distributions",
+            ("parameter", "distribution", "redrawn"),
+            [(k, text, str(self.resampled.get(k, 0))) for k, text in self.distributions.items()],
+        )
+        return d.Summary("MonteCarloResult", rows, (table,))
 
 
 def _draw(
