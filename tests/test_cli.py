@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
+import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -613,3 +616,81 @@ def test_simulate_plot_without_matplotlib(
     assert code == 2 and out == ""
     assert "needs matplotlib" in err and "pip install 'bogie_rs[plot]'" in err
     assert not out_file.exists()  # refused before the run
+
+
+# ------------------------------------------------------------------ docs/cli.md
+
+CLI_PAGE = Path(__file__).resolve().parent.parent / "docs" / "cli.md"
+_CONSOLE_BLOCK = re.compile(r"```console\n\$ (bogie-rs [^\n]*)\n(.*?)```", re.DOTALL)
+
+
+def run_console(command: str, capsys: pytest.CaptureFixture[str]) -> str:
+    """What ``command`` (a ``bogie-rs ...`` line) prints, stdout then stderr, with a JSON
+    object's ``params`` shortened to its first two entries and a ``...`` line."""
+    try:
+        main(shlex.split(command)[1:])
+    except SystemExit:  # argparse's errors
+        pass
+    out, err = capsys.readouterr()
+    if out.startswith("{"):
+        data = strict_json(out)
+        if isinstance(data.get("params"), dict):
+            data["params"] = dict(list(data["params"].items())[:2])
+            text, end = json.dumps(data, indent=2), "\n  }\n}"
+            assert text.endswith(end)  # params is the last field
+            out = text[: -len(end)] + ",\n    ..." + end + "\n"
+    return out + err
+
+
+def _comparable(text: str) -> str:
+    """Output without what depends on the machine or the release: the version, the wall
+    time of a map, and the trailing digits of a number printed to full precision (a value
+    in an error message, e.g. the yaw a blown-up response reached: its last digits follow
+    the rounding of the processor's maths library)."""
+    text = text.replace(f"bogie_rs {br.__version__}", "bogie_rs VERSION")
+    text = re.sub(r"points in \d+\.\d+ s", "points in T s", text)
+    return re.sub(r"(\d\.\d{3})\d{7,}", r"\1...", text)
+
+
+def _shortened_json(text: str) -> Any:
+    """The JSON of a page example, read back with its ``...`` line dropped."""
+    return strict_json(text.replace(",\n    ...\n", "\n"))
+
+
+def _json_keys(node: Any, prefix: str = "") -> set[str]:
+    if isinstance(node, dict):
+        keys = {prefix + k for k in node}
+        for k, v in node.items():
+            keys |= _json_keys(v, prefix + k + ".")
+        return keys
+    if isinstance(node, list) and node:
+        return _json_keys(node[0], prefix)
+    return set()
+
+
+def test_cli_page_shows_the_real_output(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Every ``$ bogie-rs ...`` example of docs/cli.md with the output the command prints:
+    text exactly (numbers are printed to 4-5 digits), JSON by its fields (its numbers carry
+    17 digits, whose last ones may differ between processors' eigenvalue kernels)."""
+    blocks = _CONSOLE_BLOCK.findall(CLI_PAGE.read_text(encoding="utf-8"))
+    assert len(blocks) >= 12
+    monkeypatch.chdir(tmp_path)  # the examples write map.csv, sim.csv, sim.png
+    monkeypatch.setenv("COLUMNS", "80")  # argparse wraps its usage lines to the terminal
+    has_mpl = importlib.util.find_spec("matplotlib") is not None
+    for command, shown in blocks:
+        if "--plot" in command and not has_mpl:
+            continue
+        got = run_console(command, capsys)
+        if shown.startswith("{"):
+            assert _json_keys(_shortened_json(shown)) == _json_keys(_shortened_json(got)), command
+        elif command.startswith("bogie-rs optimise"):
+            # SciPy's L-BFGS-B takes its own path to the optimum from one version to the
+            # next: compare the problem, the start and the optimum, not the iterations.
+            keep = ("bogie_rs", "parameters:", "bound:", "start:", "optimum:")
+            assert [ln for ln in _comparable(shown).splitlines() if ln.startswith(keep)] == [
+                ln for ln in _comparable(got).splitlines() if ln.startswith(keep)
+            ], command
+        else:
+            assert _comparable(shown) == _comparable(got), command

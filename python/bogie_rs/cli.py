@@ -457,6 +457,8 @@ def _cmd_params(args: argparse.Namespace) -> int:
         raise ValueError("--default prints the built-in set: it excludes --params and --set")
     p = _params(args)
     source = args.params or "the built-in default set"
+    if args.set:
+        source += f", with {' '.join(args.set)}"
     sys.stdout.write(p.to_toml(header=f"bogie_rs parameter set, from {source} (SI units)"))
     return 0
 
@@ -850,11 +852,12 @@ def _add_v_max(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_json(parser: argparse.ArgumentParser) -> None:
+def _add_json(parser: argparse.ArgumentParser, null: str = "no V_cr up to v_max") -> None:
     parser.add_argument(
         "--json",
         action="store_true",
-        help="print JSON instead of text (SI units; null for inf, e.g. no V_cr up to v_max)",
+        help=f"print JSON instead of text (SI units, a _km_h twin beside each _m_s speed; "
+        f"null for a value that does not exist or is not finite, e.g. {null})",
     )
 
 
@@ -865,7 +868,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser (exposed for documentation and tests)."""
     parser = argparse.ArgumentParser(
         prog="bogie-rs",
-        description="Hunting stability of a two-axle railway bogie (Sen 2021, 4-DOF linear model).",
+        description="Hunting stability of a two-axle railway bogie (the 4-DOF model of Sen "
+        "2021):\ncritical speeds, eigenvalues, stability maps, time responses, sensitivities, "
+        "optimisation.\nSpeeds in m/s (text output adds km/h), parameters in SI units.",
         epilog=_parameter_help(),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -896,7 +901,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="55:65:11",
         help="START:STOP:COUNT, a comma-separated list or one speed, m/s (default %(default)s)",
     )
-    _add_json(ei)
+    _add_json(ei, "the damping ratio of a zero eigenvalue")
     ei.set_defaults(func=_cmd_eigen)
 
     mp = sub.add_parser(
@@ -920,7 +925,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="write the map to FILE: .csv (x, y, V_cr in m/s, inf where stable) or .npz",
     )
-    _add_json(mp)
+    _add_json(mp, "V_cr where stable up to v_max")
     mp.set_defaults(func=_cmd_map)
 
     sm = sub.add_parser(
@@ -998,14 +1003,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="plot y_f, y_r, psi_f, psi_r against time to FILE (.png, .svg, .pdf...; "
         "needs the plot extra)",
     )
-    _add_json(sm)
+    _add_json(sm, "no growth rate measured")
     sm.set_defaults(func=_cmd_simulate)
 
     pa = sub.add_parser(
         "params",
         help="print a parameter set as a commented TOML file",
-        description="Print the parameter set (default, or --params FILE with --set overrides) "
-        "as TOML: bogie-rs params > bogie.toml. A parameter set does not depend on the "
+        description="Print the parameter set (default, or --params FILE with --set overrides)\n"
+        "as TOML: bogie-rs params > bogie.toml. A parameter set does not depend on the\n"
         "contact law: --contact and --hertz are options of the commands that compute.",
         epilog=_parameter_help(),
         formatter_class=argparse.RawDescriptionHelpFormatter,
