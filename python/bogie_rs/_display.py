@@ -37,9 +37,8 @@ def num(x: float | complex | np.number, digits: int = DIGITS) -> str:
     as ``re+imj``."""
     if isinstance(x, complex | np.complexfloating):
         z = complex(x)
-        return f"{num(z.real, digits)}{'-' if math.copysign(1.0, z.imag) < 0 else '+'}" + (
-            f"{num(abs(z.imag), digits)}j"
-        )
+        sign = "-" if z.imag < 0.0 else "+"
+        return f"{num(z.real, digits)}{sign}{num(abs(z.imag), digits)}j"
     v = float(x)
     if v == 0.0:
         v = 0.0  # no "-0"
@@ -174,7 +173,7 @@ def text(s: Summary) -> str:
     return f"{_shorten(s.title, 40)}({', '.join(parts)})"
 
 
-_CELL = 'style="text-align:left; padding:0.1em 0.6em"'
+_CELL = 'style="text-align:left"'  # notebooks right-align cells by default
 
 
 def _cells(tag: str, values: Iterable[str]) -> str:
