@@ -396,3 +396,20 @@ def test_cli_map_file_loads_and_plots(tmp_path: Path, suffix: str) -> None:
         assert (tmp_path / "map.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     finally:
         plt.close("all")
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz"])
+def test_cli_simulation_file_loads(tmp_path: Path, suffix: str) -> None:
+    path = tmp_path / f"sim{suffix}"
+    run_cli(
+        "simulate", "--speed", "61.5", "--t-end", "0.3", "--method", "dopri5", "--contact",
+        "kalker", "--set", "k_x=7e5", "--out", str(path),
+    )  # fmt: skip
+    sim = br.Simulation.load(path)
+    direct = br.simulate(
+        br.BogieParams().replace(k_x=7e5), 61.5, 0.3, 1e-3, method="dopri5", contact="kalker"
+    )
+    assert np.array_equal(sim.t, direct.t) and np.array_equal(sim.y, direct.y)
+    assert (sim.V, sim.method, sim.contact, sim.stats) == (61.5, "dopri5", "kalker", direct.stats)
+    assert sim.params == direct.params
+    assert f"peak |y_f|={g6(np.abs(direct['y_f']).max())} m" in repr(sim)
