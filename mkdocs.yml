@@ -12,7 +12,10 @@ site_name: bogie_rs
 site_description: >-
   Hunting stability of two-axle railway bogies: eigenvalues over speed, exact critical
   speeds, stability maps, simulations, sensitivities, optimisation (Rust core).
+site_url: https://bogie-rs.github.io/bogie_rs/
+repo_url: https://github.com/bogie-rs/bogie_rs
 repo_name: bogie_rs
+edit_uri: blob/main/docs/
 docs_dir: docs
 site_dir: site
 strict: true
