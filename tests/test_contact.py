@@ -365,8 +365,8 @@ def test_linearised_creep_is_the_centred_contact_patch() -> None:
 
 
 def test_shabana_fit_gives_larger_creep_coefficients() -> None:
-    """The Shabana fit gives larger coefficients than exact Hertz (docs/model.md, "The default
-    contact": 6.3 % more lateral creep; default_bogie.toml says about 5 %)."""
+    """The Shabana fit gives larger coefficients than exact Hertz: 6.3 % more lateral creep
+    (docs/model.md, "The default contact"; default_bogie.toml says about 5 %)."""
     p = BogieParams()
     exact = br.linearised_creep(p, "exact")
     fit = br.linearised_creep(p, "shabana")

@@ -1,10 +1,10 @@
 """Wheel/rail contact of the paper's section 4: the Hertz ellipse and Kalker's coefficients.
 
 Geometry (docs/model.md, "Contact geometry"): a pure cone on a straight rail with a
-transverse head radius; the corrected eq 14 (the paper misses a factor 2 inside the root). Creep coefficients
-``f11 = G a b C11``, ``f22 = G a b C22``, ``f23 = G (a b)^(3/2) C23`` (Kalker's form; the
-paper's ``a b G C23`` lacks the ``sqrt(a b)``). Kalker's table is interpolated by a
-natural cubic spline in ``ln(a/b)`` and a quadratic in nu; outside
+transverse head radius; the corrected eq 14 (the paper misses a factor 2 inside the root).
+Creep coefficients ``f11 = G a b C11``, ``f22 = G a b C22``, ``f23 = G (a b)^(3/2) C23``
+(Kalker's form; the paper's ``a b G C23`` lacks the ``sqrt(a b)``). Kalker's table is
+interpolated by a natural cubic spline in ``ln(a/b)`` and a quadratic in nu; outside
 ``0.1 <= a/b <= 10`` the coefficients are clamped to the table's end values.
 """
 

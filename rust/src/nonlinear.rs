@@ -1,8 +1,8 @@
 //! The paper's "nonlinear" model (section 4): eqs 1-4 with Kalker's creep forces on a Hertz
 //! ellipse whose size follows the state, and its linearisation about the centred position.
 //!
-//! Each wheel's rolling radius follows the conicity terms of eq 5 (docs/model.md, "State
-//! dependence"):
+//! Each wheel's rolling radius follows the conicity terms of eq 5
+//! (docs/model.md, "State dependence"):
 //! `r_1 = r0 - delta0 (y_f + l psi_f / 2)`, `r_4 = r0 + delta0 (y_f + l psi_f / 2)`,
 //! `r_2 = r0 - delta0 (y_r - l psi_r / 2)`, `r_3 = r0 + delta0 (y_r - l psi_r / 2)`;
 //! the contact ellipse of each wheel (yawed by its wheelset's `psi`) gives `f11, f22, f23`

@@ -6,7 +6,7 @@ Reference ("oracle") implementation of section 4 of
     linear theory from the perspective of hunting instability", Railway
     Engineering no. 14, pp. 87-98, 2021, doi:10.47072/demiryolu.860789
 
-(eqs 11-14), read as docs/model.md ("Kalker's linear theory on a Hertz ellipse")
+(eqs 11-14), read as docs/model.md, "Kalker's linear theory on a Hertz ellipse (section 4)",
 describes where the paper is wrong or silent:
 
 * eq 14 carries a factor 2 on the cross term (the standard Hertz formula);

@@ -6,7 +6,7 @@ Reference ("oracle") implementation, in plain NumPy, of the "nonlinear model" of
     linear theory from the perspective of hunting instability", Railway
     Engineering no. 14, pp. 87-98, 2021, doi:10.47072/demiryolu.860789
 
-read as docs/model.md describes ("State dependence"): eqs 1-4 with the creep forces
+read as docs/model.md, "State dependence", describes: eqs 1-4 with the creep forces
 
     U_i = f11,i xi_x,i ,    S_i = f22,i xi_y,i + f23,i xi_s,i
 

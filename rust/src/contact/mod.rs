@@ -2,8 +2,8 @@
 //! linear creep coefficients.
 //!
 //! Geometry (docs/model.md, "Contact geometry"): the wheel is a pure cone (transverse
-//! curvature 0) with rolling radius `r_w`; the rail is straight (rolling curvature 0) with transverse head radius
-//! `r'_r`; `phi` is the wheelset's yaw angle. Then eq 12 gives
+//! curvature 0) with rolling radius `r_w`; the rail is straight (rolling curvature 0) with
+//! transverse head radius `r'_r`; `phi` is the wheelset's yaw angle. Then eq 12 gives
 //! `K3 = (1/r_w + 1/r'_r) / 2` and the corrected eq 14
 //! `K4 = 1/2 sqrt(1/r_w^2 + 1/r'_r^2 - 2 cos(2 phi) / (r_w r'_r))`;
 //! `A = K3 - K4 <= B = K3 + K4`. The semi-axis `m c` lies along the direction of the
