@@ -120,6 +120,7 @@ def results(big_map: br.StabilityMap, long_sim: br.Simulation) -> dict[str, Any]
             seed=3,
         ),
         "ContactPatch": br.contact_patch(60e3, 0.45, 0.30),
+        "SystemMatrices": br.system_matrices(p),
         "BogieParams (all changed)": p.replace(**changed),
     }
     with contextlib.suppress(ImportError):
@@ -140,6 +141,7 @@ NAMES = [
     "Sensitivities",
     "MonteCarloResult",
     "ContactPatch",
+    "SystemMatrices",
     "OptimisationResult",
 ]
 
@@ -313,6 +315,25 @@ def test_comparison_and_contact_numbers(results: dict[str, Any]) -> None:
     cp = results["ContactPatch"]
     assert f"f11={g6(cp.f11)} N" in repr(cp) and f"f23={g6(cp.f23)} N m" in repr(cp)
     assert cells(cp._repr_html_())[cells(cp._repr_html_()).index("a/b") + 1] == g6(cp.a / cp.b)
+
+
+def test_system_matrices_show_shapes_and_stay_a_named_tuple(results: dict[str, Any]) -> None:
+    m = results["SystemMatrices"]
+    text = repr(m)
+    for name, a in zip(("M", "C0", "C1", "K"), m, strict=True):
+        assert f"{name}={a.shape} {a.dtype}" in text
+    # no entry is shown: another set (every matrix changed) has the same repr
+    other = br.system_matrices(br.BogieParams(m_f=2400.0, c_x=3e4, mu_y=9.0, k_y=2e6))
+    assert all(not np.array_equal(a, b) for a, b in zip(m, other, strict=True))
+    assert repr(other) == text and other._repr_html_() == m._repr_html_()
+    texts = cells(m._repr_html_())
+    i = texts.index("K")
+    assert texts[i + 1] == f"{m.K.shape} {m.K.dtype}"
+    M, C0, C1, K = m  # still a named tuple: unpacking, indexing, _replace, _asdict
+    assert M is m[0] and K is m.K and list(m._asdict()) == ["M", "C0", "C1", "K"]
+    half = m._replace(C1=0.5 * C1)
+    assert type(half) is br.SystemMatrices and np.array_equal(half.damping(2.0), C0 + C1 / 4.0)
+    assert repr(half) == text
 
 
 def test_optimisation_numbers(results: dict[str, Any]) -> None:

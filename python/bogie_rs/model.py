@@ -10,7 +10,7 @@ from typing import NamedTuple, overload
 
 import numpy as np
 
-from . import _checks, _core
+from . import _checks, _core, _display
 from .params import BogieParams
 
 __all__ = [
@@ -48,6 +48,27 @@ class SystemMatrices(NamedTuple):
         """C(V) = C0 + C1 / V for a speed V in m/s."""
         V = _checks.positive("V", V, "m/s")
         return self.C0 + self.C1 / V
+
+    def _summary(self) -> _display.Summary:
+        d = _display
+        rows = [d.Row(name, d.shape(a)) for name, a in zip(self._fields, self, strict=True)]
+        rows += [
+            d.Row("C(V)", "C0 + C1 / V, V in m/s", brief=False),
+            d.Row("rows, columns", "eqs 7-10; y_f, y_r, psi_f, psi_r", brief=False),
+        ]
+        note = (
+            "Units: M kg, kg m^2; C0 N s/m, N s, N m s; C1 those of C0 times m/s; "
+            "K N/m, N, N m/rad."
+        )
+        return d.Summary("SystemMatrices", rows, note=note)
+
+    def __repr__(self) -> str:
+        """One line with the shapes (the arrays themselves: ``M``, ``C0``, ``C1``, ``K``)."""
+        return _display.text(self._summary())
+
+    def _repr_html_(self) -> str:
+        """HTML table for Jupyter and other rich displays."""
+        return _display.html(self._summary())
 
 
 def system_matrices(
