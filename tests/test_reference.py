@@ -41,13 +41,11 @@ else:  # pragma: no cover
 
 SYMBOLS = "m_f m_r I_f I_r k_x k_y c_x c_y k_s c_s K_b s s_a l r0 delta0 Q mu_x mu_y".split()
 _PACKAGE_TOML = Path(__file__).resolve().parents[1] / "python/bogie_rs/data/default_bogie.toml"
-_SHARED_TOML = Path("/work/shared/data/default_bogie.toml")
 
 
 def default_values() -> dict[str, float]:
     """The paper's symbols from the default TOML file, as floats."""
-    path = _PACKAGE_TOML if _PACKAGE_TOML.exists() else _SHARED_TOML
-    with path.open("rb") as fh:
+    with _PACKAGE_TOML.open("rb") as fh:
         data = tomllib.load(fh)
     return {name: float(data[name]) for name in SYMBOLS}
 
