@@ -24,6 +24,7 @@ import pytest
 
 import bogie_rs as br
 from bogie_rs import cli, paper
+from bogie_rs._files import MissingFileError  # a FileNotFoundError and a ValueError
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "errors.md"
 TMP = "<tmp>"
@@ -123,6 +124,178 @@ def _stability_rows(name: str, func: Callable[..., object]) -> list[Any]:
     ]  # fmt: skip
 
 
+# -- result files for StabilityMap.load and Simulation.load -----------------------------------
+
+Make = Callable[[Path], object]
+"""Writes the file to load at the path it is given."""
+
+
+def _load_file(load: Callable[[Path], object], tmp: str, name: str, make: Make | None) -> object:
+    """Write ``tmp/name`` with ``make`` (``None``: no file), then ``load`` it."""
+    path = Path(tmp) / name
+    if make is not None:
+        make(path)
+    return load(path)
+
+
+def _text(text: str) -> Make:
+    return lambda path: path.write_text(text, encoding="utf-8")
+
+
+def _npz(**arrays: Any) -> Make:
+    return lambda path: np.savez(path, **arrays)
+
+
+def _npy(path: Path) -> None:
+    """A single array (``numpy.save``) under a ``.npz`` name."""
+    with open(path, "wb") as f:
+        np.save(f, MAP.vcr)
+
+
+def _truncated(obj: Any) -> Make:
+    def make(path: Path) -> None:
+        obj.save(path)
+        data = path.read_bytes()
+        path.write_bytes(data[: len(data) // 2])
+
+    return make
+
+
+def _npz_of(obj: Any, **changes: Any) -> Make:
+    """``obj.save(path)`` (a ``.npz``), then the arrays in ``changes`` replaced (``None``:
+    removed)."""
+
+    def make(path: Path) -> None:
+        obj.save(path)
+        with np.load(path) as data:
+            arrays = {k: data[k] for k in data.files}
+        for key, value in changes.items():
+            if value is None:
+                del arrays[key]
+            else:
+                arrays[key] = np.asarray(value)
+        np.savez(path, **arrays)
+
+    return make
+
+
+def _csv_of(obj: Any, edit: Callable[[list[str]], list[str]]) -> Make:
+    """``obj.save(path)`` (a ``.csv``), then its lines edited."""
+
+    def make(path: Path) -> None:
+        obj.save(path)
+        lines = path.read_text(encoding="utf-8").splitlines()
+        path.write_text("\n".join(edit(lines)) + "\n", encoding="utf-8")
+
+    return make
+
+
+def _footer(old: str, new: str) -> Callable[[list[str]], list[str]]:
+    """The metadata (last) line with ``old`` replaced by ``new``."""
+
+    def edit(lines: list[str]) -> list[str]:
+        assert old in lines[-1], (old, lines[-1])
+        return [*lines[:-1], lines[-1].replace(old, new, 1)]
+
+    return edit
+
+
+def _line(i: int, new: str) -> Callable[[list[str]], list[str]]:
+    """Line ``i`` replaced by ``new``."""
+    return lambda lines: [*lines[:i], new, *lines[i + 1 :]]
+
+
+def _extra_column(lines: list[str]) -> list[str]:
+    return [lines[0], *(line + ",0" for line in lines[1:-1]), lines[-1]]
+
+
+def _params_with(name: str, value: float) -> np.ndarray:
+    values = P.to_array()
+    values[list(br.BogieParams.names()).index(name)] = value
+    return values
+
+
+OLD_FORMAT = {"format": None, "format_version": None, "param_names": None}
+"""The keys an ``.npz`` of earlier versions lacks."""
+
+
+def _load_rows(
+    kind: str, stem: str, what: str, suffixes: str, own: Any, other: Any, other_kind: str
+) -> list[Any]:
+    """The refusals that ``StabilityMap.load`` and ``Simulation.load`` share (the checks of
+    ``bogie_rs._files``): ``own`` is a result of the kind, ``other`` one of the other kind."""
+    n = f"bogie_rs.{kind}.load"
+    load = getattr(br, kind).load
+    npz, csv = f"{stem}.npz", f"{stem}.csv"
+    not_it = rf"{stem}\.npz: not {what}: "
+    not_it_csv = rf"{stem}\.csv: not {what}: "
+    newer = r"written by a newer bogie_rs \(format 2\); this version reads format 1 and older"
+    n_params = len(br.BogieParams.names())
+
+    def r(what_: str, name: str, make: Make | None, exc: type[BaseException], match: str) -> Any:
+        return row(n, what_, _load_file, (load, TMP, name, make), None, exc, match)
+
+    return [
+        r("missing file", "missing.npz", None, MissingFileError,
+          rf"missing\.npz: no such file \(expected {what}, {suffixes}\)"),
+        r("unknown suffix", f"{stem}.txt", None, ValueError,
+          rf"{stem}\.txt: unknown file type '\.txt' for {what}: expected {suffixes} \(as "
+          r"written by save\)"),
+        r("a directory", "d.npz", Path.mkdir, ValueError,
+          rf"d\.npz: not a regular file \(expected {what}, {suffixes}\)"),
+        r("not an .npz file", npz, _text("x,y\n1,2\n"), ValueError,
+          not_it + r"not an \.npz file \(no zip archive\)"),
+        r("a single array (.npy data)", npz, _npy, ValueError,
+          not_it + r"it holds a single array \(\.npy data\), not named arrays"),
+        r("truncated .npz", npz, _truncated(own), ValueError,
+          not_it + r"cannot read it as \.npz \("),
+        r("a pickled object (never unpickled)", npz, _npz(x=np.array([None], dtype=object)),
+          ValueError, not_it + r"cannot read it as \.npz \(Object arrays cannot be loaded when "
+          r"allow_pickle=False\)"),
+        r("not a bogie_rs result (.npz)", npz, _npz(speeds=np.linspace(10.0, 50.0, 5)),
+          ValueError, not_it + r"missing '.*' \(it holds speeds\)$"),
+        r(f"a {other_kind} (.npz)", npz, other.save, ValueError,
+          not_it + rf"it holds a bogie_rs\.{other_kind}: use {other_kind}\.load"),
+        r(f"a {other_kind} of an earlier version (.npz)", npz, _npz_of(other, **OLD_FORMAT),
+          ValueError, not_it + rf"missing .*; it looks like a .*: use {other_kind}\.load"),
+        r("newer format version (.npz)", npz, _npz_of(own, format_version=2), ValueError,
+          rf"{stem}\.npz: " + newer),
+        r("parameter out of range (.npz)", npz, _npz_of(own, params=_params_with("k_x", -1.0)),
+          ValueError, rf"{stem}\.npz: the stored parameter set is invalid: " + KX_RANGE),
+        r("parameter values and names disagree (.npz)", npz,
+          _npz_of(own, params=P.to_array()[:5]), ValueError,
+          not_it + rf"5 parameter values for {n_params} names \({n_params} expected\)"),
+        r("parameter names not strings (.npz)", npz, _npz_of(own, param_names=np.arange(3.0)),
+          ValueError, not_it + r"'param_names' is not a list of names"),
+        r("unknown contact (.npz)", npz, _npz_of(own, contact="x"), ValueError,
+          rf"{stem}\.npz: invalid metadata: " + CONTACT),
+        r("old .csv without the metadata line", csv, _csv_of(own, lambda lines: lines[:-1]),
+          ValueError, rf"{stem}\.csv: no bogie_rs metadata line \(a last line '# bogie_rs "
+          rf"{kind} format \.\.\.'\): not {what} written by this version of bogie_rs \(the "
+          r"first line is '.*'\)\. A \.csv written by an earlier version lacks the metadata "
+          r"needed to rebuild the object; read its columns with numpy\.loadtxt"),
+        r("not a bogie_rs result (.csv)", csv, _text("a,b,c\n1,2,3\n"), ValueError,
+          rf"{stem}\.csv: no bogie_rs metadata line .*\(the first line is 'a,b,c'\)"),
+        r(f"a {other_kind} (.csv)", csv, other.save, ValueError,
+          not_it_csv + rf"it holds a bogie_rs {other_kind}: use {other_kind}\.load"),
+        r("newer format version (.csv)", csv, _csv_of(own, _footer("format 1;", "format 2;")),
+          ValueError, rf"{stem}\.csv: " + newer),
+        r("malformed metadata line (.csv)", csv,
+          _csv_of(own, _footer("format 1;", "format one;")), ValueError,
+          rf"{stem}\.csv: malformed bogie_rs metadata line '# bogie_rs {kind} format one;"),
+        r("malformed metadata item (.csv)", csv,
+          _csv_of(own, _footer("; contact=", "; contact:")), ValueError,
+          rf"{stem}\.csv: malformed bogie_rs metadata item 'contact:simplified'"),
+        r("malformed parameter (.csv)", csv, _csv_of(own, _footer(" k_x:", " k_x=")),
+          ValueError, rf"{stem}\.csv: malformed parameter 'k_x=500000\.0' in the metadata"),
+        r("rows not numbers (.csv)", csv,
+          _csv_of(own, _line(1, ",".join(["a"] * (3 if kind == "StabilityMap" else 9)))),
+          ValueError, not_it_csv + r"the rows are not numbers \("),
+        r("unknown contact (.csv)", csv, _csv_of(own, _footer("contact=simplified", "contact=x")),
+          ValueError, rf"{stem}\.csv: invalid metadata: " + CONTACT),
+    ]  # fmt: skip
+
+
 BP = "bogie_rs.BogieParams"
 SENS_DEFAULT = br.sensitivities(P)
 DOUBLE_CROSSING_M_F = 5840.377980156575
@@ -149,6 +322,10 @@ MCQ = "bogie_rs.MonteCarloResult.quantiles"
 MCP = "bogie_rs.MonteCarloResult.probability_below"
 MC_KX = {"k_x": ("normal", 5e5, 5e4)}
 MC_RESULT = br.monte_carlo(P, MC_KX, 20, seed=1)
+SML = "bogie_rs.StabilityMap.load"
+SIML = "bogie_rs.Simulation.load"
+MAP_WHAT = "a bogie_rs stability map"
+SIM_WHAT = "a bogie_rs simulation"
 
 REFUSED: list[Any] = [
     # -- parameters ---------------------------------------------------------------------
@@ -346,6 +523,43 @@ REFUSED: list[Any] = [
         KeyError, r"unknown state 'foo'; known: y_f, y_r"),
     row("bogie_rs.Simulation.save", "unknown suffix", SIM.save, (f"{TMP}/x.txt",), None,
         ValueError, r"unknown file type '\.txt': use \.csv or \.npz"),
+    *_load_rows("Simulation", "s", SIM_WHAT, r"\.csv or \.npz", SIM, MAP, "StabilityMap"),
+    row(SIML, "V not a number (.npz)", _load_file,
+        (br.Simulation.load, TMP, "s.npz", _npz_of(SIM, V="fast")), None, ValueError,
+        rf"s\.npz: not {SIM_WHAT}: 'V' is not a number"),
+    row(SIML, "y not 2-D (.npz)", _load_file,
+        (br.Simulation.load, TMP, "s.npz", _npz_of(SIM, y=SIM.y.ravel())), None, ValueError,
+        rf"s\.npz: not {SIM_WHAT}: 'y' must be a 2-D array of numbers, got shape \(48,\)"),
+    row(SIML, "y not 8 states (.npz)", _load_file,
+        (br.Simulation.load, TMP, "s.npz", _npz_of(SIM, y=SIM.y[:, :7])), None, ValueError,
+        rf"s\.npz: not {SIM_WHAT}: y has shape \(6, 7\), expected \(6, 8\)"),
+    row(SIML, "stats not 3 integers (.npz)", _load_file,
+        (br.Simulation.load, TMP, "s.npz", _npz_of(SIM, stats=[1.0, 2.0])), None, ValueError,
+        rf"s\.npz: not {SIM_WHAT}: 'stats' must be 3 integers"),
+    row(SIML, "V = 0 (.npz)", _load_file,
+        (br.Simulation.load, TMP, "s.npz", _npz_of(SIM, V=0.0)), None, ValueError,
+        r"s\.npz: invalid metadata: V = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row(SIML, "unknown method (.npz)", _load_file,
+        (br.Simulation.load, TMP, "s.npz", _npz_of(SIM, method="euler")), None, ValueError,
+        r"s\.npz: invalid metadata: method = 'euler' is invalid: it must be one of 'rk4', "
+        r"'dopri5', 'analytic'"),
+    row(SIML, "metadata field missing (.csv)", _load_file,
+        (br.Simulation.load, TMP, "s.csv", _csv_of(SIM, _footer("; method=rk4", ""))), None,
+        ValueError, rf"s\.csv: not {SIM_WHAT}: the metadata line has no 'method'"),
+    row(SIML, "V not a number (.csv)", _load_file,
+        (br.Simulation.load, TMP, "s.csv", _csv_of(SIM, _footer("V_m_s=10.0", "V_m_s=fast"))),
+        None, ValueError, r"s\.csv: V_m_s = 'fast' in the metadata is not a number"),
+    row(SIML, "stats malformed (.csv)", _load_file,
+        (br.Simulation.load, TMP, "s.csv", _csv_of(SIM, _footer("; params=",
+                                                                 "; stats=1:2; params="))),
+        None, ValueError, r"s\.csv: stats = '1:2' in the metadata: 3 counts expected"),
+    row(SIML, "header not the state names (.csv)", _load_file,
+        (br.Simulation.load, TMP, "s.csv", _csv_of(SIM, _line(0, "t,a,b,c,d,e,f,g,h"))), None,
+        ValueError, rf"s\.csv: not {SIM_WHAT}: header 't,a,b,c,d,e,f,g,h', expected "
+        r"'t,y_f,y_r,psi_f,psi_r,dy_f,dy_r,dpsi_f,dpsi_r'"),
+    row(SIML, "10 columns (.csv)", _load_file,
+        (br.Simulation.load, TMP, "s.csv", _csv_of(SIM, _extra_column)), None, ValueError,
+        rf"s\.csv: not {SIM_WHAT}: 10 columns, expected 9"),
     row("bogie_rs.compare_models", "params not a BogieParams", br.compare_models, (5, 10.0),
         None, TypeError, PARAMS_TYPE.format("int")),
     row("bogie_rs.compare_models", "V = 0", br.compare_models, (P, 0.0), None, ValueError,
@@ -456,6 +670,49 @@ REFUSED: list[Any] = [
         ValueError, VMAX.format(r"0\.0")),
     row("bogie_rs.StabilityMap.save", "unknown suffix", MAP.save, (f"{TMP}/m.txt",), None,
         ValueError, r"unknown map file type '\.txt': use \.npz or \.csv"),
+    *_load_rows("StabilityMap", "m", MAP_WHAT, r"\.npz or \.csv", MAP, SIM, "Simulation"),
+    row(SML, "x_name not a string (.npz)", _load_file,
+        (br.StabilityMap.load, TMP, "m.npz", _npz_of(MAP, x_name=1.0)), None, ValueError,
+        rf"m\.npz: not {MAP_WHAT}: 'x_name' is not a string"),
+    row(SML, "vcr not 2-D (.npz)", _load_file,
+        (br.StabilityMap.load, TMP, "m.npz", _npz_of(MAP, vcr=MAP.vcr.ravel())), None,
+        ValueError, rf"m\.npz: not {MAP_WHAT}: 'vcr' must be a 2-D array of numbers, got "
+        r"shape \(4,\) of float64"),
+    row(SML, "vcr shape not that of the axes (.npz)", _load_file,
+        (br.StabilityMap.load, TMP, "m.npz", _npz_of(MAP, vcr=np.ones((3, 2)))), None,
+        ValueError, rf"m\.npz: not {MAP_WHAT}: vcr has shape \(3, 2\), expected \(2, 2\) from "
+        r"the axes"),
+    row(SML, "v_max = 0 (.npz)", _load_file,
+        (br.StabilityMap.load, TMP, "m.npz", _npz_of(MAP, v_max=0.0)), None, ValueError,
+        r"m\.npz: invalid metadata: " + VMAX.format(r"0\.0")),
+    row(SML, "metadata field missing (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv", _csv_of(MAP, _footer("; nx=2", ""))), None,
+        ValueError, rf"m\.csv: not {MAP_WHAT}: the metadata line has no 'nx'"),
+    row(SML, "nx not a count (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv", _csv_of(MAP, _footer("nx=2", "nx=two"))), None,
+        ValueError, r"m\.csv: nx = 'two' in the metadata is not a count"),
+    row(SML, "nx = 0 (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv", _csv_of(MAP, _footer("nx=2", "nx=0"))), None,
+        ValueError, rf"m\.csv: not {MAP_WHAT}: nx = 0, ny = 2 in the metadata \(>= 1\)"),
+    row(SML, "v_max not a number (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv", _csv_of(MAP, _footer("v_max_m_s=300.0",
+                                                                  "v_max_m_s=fast"))),
+        None, ValueError, r"m\.csv: v_max_m_s = 'fast' in the metadata is not a number"),
+    row(SML, "header not the metadata's axes (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv", _csv_of(MAP, _line(0, "k_y,k_x,vcr_m_s"))), None,
+        ValueError, rf"m\.csv: not {MAP_WHAT}: the header 'k_y,k_x,vcr_m_s' does not match "
+        r"the metadata \(k_x,k_y,vcr_m_s expected\)"),
+    row(SML, "4 columns (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv", _csv_of(MAP, _extra_column)), None, ValueError,
+        rf"m\.csv: not {MAP_WHAT}: 4 columns, expected 3"),
+    row(SML, "a row missing (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv",
+         _csv_of(MAP, lambda lines: [*lines[:2], *lines[3:]])), None, ValueError,
+        rf"m\.csv: not {MAP_WHAT}: 3 rows, expected nx \* ny = 2 \* 2"),
+    row(SML, "rows not an x-major grid (.csv)", _load_file,
+        (br.StabilityMap.load, TMP, "m.csv",
+         _csv_of(MAP, lambda lines: [lines[0], lines[2], lines[1], *lines[3:]])), None,
+        ValueError, rf"m\.csv: not {MAP_WHAT}: the rows are not an x-major grid of x and y"),
     # -- plotting -----------------------------------------------------------------------
     row(PTH, "sims not Simulations", br.plot_time_history, (3,), None, TypeError,
         r"sims must be a Simulation or a non-empty sequence of Simulations"),

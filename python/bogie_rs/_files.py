@@ -59,13 +59,15 @@ def read_npz(path: Path, what: str) -> dict[str, np.ndarray]:
     if not magic.startswith((b"PK\x03\x04", b"PK\x05\x06", b"\x93NUMPY")):
         raise ValueError(f"{path}: not {what}: not an .npz file (no zip archive)")
     try:
-        data = np.load(path, allow_pickle=False)
-        if not isinstance(data, np.lib.npyio.NpzFile):
-            raise ValueError(
-                f"{path}: not {what}: it holds a single array (.npy data), not named arrays"
-            )
-        with data:
-            return {k: data[k] for k in data.files}
+        # Our own handle: np.load(path) leaves its file open when the zip is unreadable.
+        with open(path, "rb") as f:
+            data = np.load(f, allow_pickle=False)
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                raise ValueError(
+                    f"{path}: not {what}: it holds a single array (.npy data), not named arrays"
+                )
+            with data:
+                return {k: data[k] for k in data.files}
     except (OSError, EOFError, zipfile.BadZipFile, pickle.UnpicklingError) as exc:
         raise ValueError(f"{path}: not {what}: cannot read it as .npz ({exc})") from None
     except ValueError as exc:
