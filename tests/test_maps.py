@@ -20,13 +20,13 @@ import numpy as np
 import pytest
 from conftest import VARIED_PARAMETERS, random_param_sets, run_in_threads
 from param_sets import NARROW_SET, WINDOW_SET
+from rounding import boundary_rtol
 
 import bogie_rs as br
 from bogie_rs import BogieParams, maps
 from bogie_rs import reference as ref
 from bogie_rs.stability import DEFAULT_V_MAX
 
-REL_TOL = 1e-9
 COARSE_GRID = 600  # reference grid spacing 0.5 m/s up to 300 m/s
 FINE_GRID = 12000  # used only when the coarse grid sees a different number of intervals
 
@@ -103,6 +103,14 @@ def relative_difference(actual: float, expected: float) -> float:
     return abs(actual - expected) / abs(expected)
 
 
+def agrees(p: BogieParams, actual: float, expected: float) -> bool:
+    """A boundary (V_cr) equal to the reference's within its rounding bound
+    (tests/rounding.py: two solvers' bound on the crossing eigenvalue over its speed
+    derivative, plus the bisection's tolerance); 0.0, inf and v_max exactly."""
+    diff = relative_difference(actual, expected)
+    return diff == 0.0 or diff <= boundary_rtol(lambda v: ref.state_matrix(p, v), expected)
+
+
 def reference_intervals(
     p: BogieParams, v_max: float, expected_count: int
 ) -> list[tuple[float, float]]:
@@ -120,15 +128,12 @@ def reference_vcr(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> float:
 
 
 def check_against_reference(m: br.StabilityMap) -> None:
-    worst = 0.0
     for i, xi in enumerate(m.x):
         for j, yj in enumerate(m.y):
             q = m.params.replace(**{m.x_name: float(xi), m.y_name: float(yj)})
             expected = reference_vcr(q, m.v_max)
-            diff = relative_difference(float(m.vcr[i, j]), expected)
-            assert diff < REL_TOL, (m.x_name, xi, m.y_name, yj, m.vcr[i, j], expected)
-            worst = max(worst, diff)
-    assert worst < REL_TOL
+            got = float(m.vcr[i, j])
+            assert agrees(q, got, expected), (m.x_name, xi, m.y_name, yj, got, expected)
 
 
 # ---------------------------------------------------------------------------------------
@@ -180,10 +185,13 @@ def test_map_with_other_v_max_equals_pointwise(v_max: float) -> None:
     full = br.stability_map(p, x_name, x, y_name, y)
     # v_max is passed on: points unstable only above v_max become inf
     assert np.any(np.isinf(m.vcr) & np.isfinite(full.vcr))
-    # below v_max the same crossings, to rounding (the scan's samples depend on v_max)
+    # below v_max the same crossings, to rounding (the scan's samples depend on v_max):
+    # within each crossing's rounding bound
     below = full.vcr <= v_max
     assert below.sum() >= 5
-    np.testing.assert_allclose(m.vcr[below], full.vcr[below], rtol=1e-11, atol=0.0)
+    for i, j in np.argwhere(below):
+        q = p.replace(**{x_name: float(x[i]), y_name: float(y[j])})
+        assert agrees(q, float(m.vcr[i, j]), float(full.vcr[i, j])), (i, j)
 
 
 def test_window_sets_map_equals_pointwise() -> None:
@@ -232,13 +240,13 @@ def test_window_map_matches_reference_across_mode_jumps() -> None:
             q = p.replace(k_s=ks, r0=r0)
             intervals = br.stability_intervals(q)
             assert m.vcr[i, j] == intervals[0][0]
-            # the reference sees the same intervals (so the same V_cr) to 1e-9
+            # the reference sees the same intervals (so the same V_cr) to rounding
             expected = reference_intervals(q, DEFAULT_V_MAX, len(intervals))
             assert len(expected) == len(intervals), (ks, r0, intervals, expected)
             for got, want in zip(intervals, expected, strict=True):
-                assert relative_difference(got[0], want[0]) < REL_TOL, (ks, r0, got, want)
-                assert relative_difference(got[1], want[1]) < REL_TOL, (ks, r0, got, want)
-            assert relative_difference(float(m.vcr[i, j]), expected[0][0]) < REL_TOL
+                assert agrees(q, got[0], want[0]), (ks, r0, got, want)
+                assert agrees(q, got[1], want[1]), (ks, r0, got, want)
+            assert agrees(q, float(m.vcr[i, j]), expected[0][0])
             if len(intervals) >= 2:
                 (a1, b1), (a2, _) = intervals[0], intervals[1]
                 # unstable in the window, stable above it (reference eigenvalues)
@@ -268,7 +276,7 @@ def test_window_map_matches_reference_across_mode_jumps() -> None:
         assert abs(f0 - f1) > 0.1 * min(f0, f1), (lo_hi, f0, f1)  # a different mode
         for a, b in lo_hi:  # both sides match the reference
             q = p.replace(k_s=WINDOW_KS[a], r0=WINDOW_R0[b])
-            assert relative_difference(float(m.vcr[a, b]), reference_vcr(q)) < REL_TOL
+            assert agrees(q, float(m.vcr[a, b]), reference_vcr(q))
 
 
 # ---------------------------------------------------------------------------------------

@@ -17,6 +17,15 @@ from conftest import (
 )
 from hypothesis import given
 from hypothesis import strategies as st
+from rounding import (
+    EPS,
+    MATRIX_OPS,
+    eigen_conditions,
+    eigenvalue_bounds,
+    gamma,
+    state_matrix_scale,
+    term_scales,
+)
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -25,14 +34,27 @@ from bogie_rs import reference as ref
 RANDOM_SETS: list[BogieParams] = random_param_sets(seed=101, n=200)
 SPEEDS: tuple[float, ...] = (0.5, 5.0, 30.0, 59.22, 100.0, 300.0)
 
-MATRIX_RTOL = 1e-12
-EIGEN_RTOL = 1e-9  # of the spectral radius
 
-
-def assert_matrix_equal_to_reference(actual: np.ndarray, expected: np.ndarray) -> None:
+def assert_matrix_equal_to_reference(
+    actual: np.ndarray, expected: np.ndarray, terms: np.ndarray
+) -> None:
+    """Equal within both implementations' rounding: each entry is the same sum of terms
+    in another order, within gamma(MATRIX_OPS) of the magnitudes of its terms
+    (tests/rounding.py, term_scales) on either side."""
     assert actual.shape == expected.shape and actual.dtype == np.float64
-    scale = float(np.abs(expected).max())
-    np.testing.assert_allclose(actual, expected, rtol=MATRIX_RTOL, atol=1e-15 * scale)
+    noise = 2 * gamma(MATRIX_OPS) * terms
+    bad = np.abs(actual - expected) > noise
+    assert not bad.any(), (np.argwhere(bad), actual[bad], expected[bad], noise[bad])
+
+
+def assert_eigenvalues_match(actual: np.ndarray, A: np.ndarray) -> None:
+    """The core's eigenvalues equal NumPy's of ``A`` within two backward-stable solvers'
+    first-order bound, eigenvalue by eigenvalue (``2 n^2 EPS ||B|| kappa_i``,
+    tests/rounding.py), matched one to one."""
+    expected, bound = eigenvalue_bounds(A)
+    got = match_eigenvalues(actual, expected)
+    bad = np.abs(got - expected) > bound
+    assert not bad.any(), (got[bad], expected[bad], bound[bad])
 
 
 # ---------------------------------------------------------------------------------------
@@ -45,24 +67,28 @@ def test_system_matrices_equal_reference(index: int) -> None:
     p = RANDOM_SETS[index]
     m = br.system_matrices(p)
     C0, C1 = ref.damping_matrices(p)
-    assert_matrix_equal_to_reference(m.M, ref.mass_matrix(p))
-    assert_matrix_equal_to_reference(m.C0, C0)
-    assert_matrix_equal_to_reference(m.C1, C1)
-    assert_matrix_equal_to_reference(m.K, ref.stiffness_matrix(p))
+    t = term_scales(p)
+    assert_matrix_equal_to_reference(m.M, ref.mass_matrix(p), t["M"])
+    assert_matrix_equal_to_reference(m.C0, C0, t["C0"])
+    assert_matrix_equal_to_reference(m.C1, C1, t["C1"])
+    assert_matrix_equal_to_reference(m.K, ref.stiffness_matrix(p), t["K"])
     for V in SPEEDS:
-        assert_matrix_equal_to_reference(m.damping(V), ref.damping_matrix(p, V))
-        assert_matrix_equal_to_reference(br.state_matrix(p, V), ref.state_matrix(p, V))
+        damping = t["C0"] + t["C1"] / V
+        assert_matrix_equal_to_reference(m.damping(V), ref.damping_matrix(p, V), damping)
+        A, R = br.state_matrix(p, V), ref.state_matrix(p, V)
+        assert_matrix_equal_to_reference(A, R, state_matrix_scale(p, V))
 
 
 def test_system_matrices_of_default_set(default_params: BogieParams) -> None:
     m = br.system_matrices(default_params)
     assert isinstance(m, br.SystemMatrices)
     np.testing.assert_array_equal(m.M, np.diag([1500.0, 1500.0, 900.0, 900.0]))
-    # eq 7, lateral creep damping 2 mu_y Q / V and stiffness 2 k_y + k_s
-    assert m.C1[0, 0] == pytest.approx(2 * 152.3 * 60e3, rel=1e-15)
-    assert m.K[0, 0] == pytest.approx(2 * 5e5 + 5e5, rel=1e-15)
+    # eq 7, lateral creep damping 2 mu_y Q / V and stiffness 2 k_y + k_s (products of up
+    # to four factors: within gamma(4) on either side)
+    assert m.C1[0, 0] == pytest.approx(2 * 152.3 * 60e3, rel=2 * gamma(4))
+    assert m.K[0, 0] == pytest.approx(2 * 5e5 + 5e5, rel=2 * gamma(4))
     # eq 9, longitudinal creep damping mu_x Q s^2 / 2
-    assert m.C1[2, 2] == pytest.approx(168.9 * 60e3 * 1.5**2 / 2, rel=1e-15)
+    assert m.C1[2, 2] == pytest.approx(168.9 * 60e3 * 1.5**2 / 2, rel=2 * gamma(4))
     # K is not symmetric (creep terms), so a transposition would be caught
     assert not np.allclose(m.K, m.K.T)
 
@@ -74,8 +100,12 @@ def test_state_matrix_structure(default_params: BogieParams) -> None:
     np.testing.assert_array_equal(A[:4, 4:], np.eye(4))
     m = br.system_matrices(default_params)
     Minv = np.linalg.inv(m.M)
-    np.testing.assert_allclose(A[4:, :4], -Minv @ m.K, rtol=1e-13)
-    np.testing.assert_allclose(A[4:, 4:], -Minv @ m.damping(42.0), rtol=1e-13)
+    # M is diagonal: each entry is 1/m (one rounding) times the entry (one more), here
+    # and in the core; C(V) = C0 + C1 / V adds two roundings of its terms.
+    np.testing.assert_allclose(A[4:, :4], -Minv @ m.K, rtol=2 * gamma(2))
+    t = term_scales(default_params)
+    noise = 2 * gamma(4) * (t["A_C0"] + t["A_C1"] / 42.0)
+    assert np.all(np.abs(A[4:, 4:] + Minv @ m.damping(42.0)) <= noise)
 
 
 def test_params_may_be_given_as_a_dict(default_params: BogieParams) -> None:
@@ -110,23 +140,26 @@ def test_eigenvalues_equal_reference(index: int) -> None:
     lam = br.eigenvalues(p, np.array(SPEEDS))
     assert lam.shape == (len(SPEEDS), 8) and lam.dtype == np.complex128
     for row, V in zip(lam, SPEEDS, strict=True):
-        expected = ref.eigenvalues(p, V)
-        assert eigenvalue_disagreement(row, expected) < EIGEN_RTOL, (V, row, expected)
+        A = ref.state_matrix(p, V)
+        assert_eigenvalues_match(row, A)
         assert sort_key(row) == sorted(sort_key(row))
-        # the spectral abscissa is what the stability analysis relies on
-        radius = float(np.abs(expected).max())
-        assert abs(row[0].real - expected[0].real) < EIGEN_RTOL * radius
+        # the spectral abscissa is what the stability analysis relies on: the largest real
+        # parts differ by at most the largest bound of the eigenvalues
+        expected, bound = eigenvalue_bounds(A)
+        assert abs(row[0].real - expected.real.max()) <= bound.max()
 
 
 def test_worst_eigenvalue_disagreement_is_tiny() -> None:
-    """Over all random sets and speeds the agreement is far better than the test tolerance:
-    both sides are backward stable, so the differences are a few ulps of the radius."""
-    worst = 0.0
+    """Normwise: both sides are backward stable, so over all random sets and speeds the
+    differences are a few ulps of the balanced matrix's norm times the worst condition
+    number, relative to the spectral radius."""
     for p in RANDOM_SETS[:50]:
         lam = br.eigenvalues(p, np.array(SPEEDS))
         for row, V in zip(lam, SPEEDS, strict=True):
-            worst = max(worst, eigenvalue_disagreement(row, ref.eigenvalues(p, V)))
-    assert worst < 1e-12, worst
+            A = ref.state_matrix(p, V)
+            expected, kappa, norm_b = eigen_conditions(A)
+            bound = 2 * 8**2 * EPS * norm_b * float(kappa.max()) / float(np.abs(expected).max())
+            assert eigenvalue_disagreement(row, expected) <= bound, (p, V)
 
 
 @given(
@@ -142,7 +175,7 @@ def test_eigenvalues_equal_reference_hypothesis(factors: list[float], V: float) 
     p = base.replace(
         **{n: getattr(base, n) * f for n, f in zip(VARIED_PARAMETERS, factors, strict=True)}
     )
-    assert eigenvalue_disagreement(br.eigenvalues(p, V), ref.eigenvalues(p, V)) < EIGEN_RTOL
+    assert_eigenvalues_match(br.eigenvalues(p, V), ref.state_matrix(p, V))
 
 
 def test_eigenvalues_are_sorted_real_then_imaginary_descending(
@@ -155,15 +188,16 @@ def test_eigenvalues_are_sorted_real_then_imaginary_descending(
     assert lam[0].imag > 0 and lam[1] == np.conj(lam[0])
     # the same order as the reference, entry by entry
     expected = ref.eigenvalues(default_params, 60.0)
-    np.testing.assert_allclose(lam, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+    got, bound = eigenvalue_bounds(ref.state_matrix(default_params, 60.0))
+    order = [int(np.argmin(np.abs(got - z))) for z in expected]
+    assert np.all(np.abs(lam - expected) <= bound[order])
 
 
 def test_eigenvalues_come_in_conjugate_pairs() -> None:
+    # Exactly: a pair comes out of one real 2 x 2 block as a +- i b.
     for p in RANDOM_SETS[:40]:
         lam = br.eigenvalues(p, 37.0)
-        np.testing.assert_allclose(
-            np.sort_complex(lam), np.sort_complex(lam.conj()), atol=1e-13 * np.abs(lam).max()
-        )
+        np.testing.assert_array_equal(np.sort_complex(lam), np.sort_complex(lam.conj()))
 
 
 def test_eigenvalues_of_the_default_set_at_60(default_params: BogieParams) -> None:
@@ -178,7 +212,7 @@ def test_eigenvalues_agree_with_numpy_on_the_rust_state_matrix() -> None:
     for p in RANDOM_SETS[:40]:
         for V in (3.0, 80.0):
             A = br.state_matrix(p, V)
-            assert eigenvalue_disagreement(br.eigenvalues(p, V), np.linalg.eigvals(A)) < 1e-12
+            assert_eigenvalues_match(br.eigenvalues(p, V), A)
 
 
 def test_batch_equals_scalar_calls_bitwise() -> None:
@@ -284,27 +318,31 @@ def test_modal_properties_of_a_damped_oscillator(zeta: float, omega: float) -> N
     omega_d = omega * math.sqrt(1.0 - zeta**2)
     lam = np.array([complex(-zeta * omega, omega_d), complex(-zeta * omega, -omega_d)])
     freq, ratio = br.modal_properties(lam)
-    np.testing.assert_allclose(freq, omega_d / (2 * math.pi), rtol=1e-14)
-    np.testing.assert_allclose(ratio, zeta, rtol=1e-12, atol=1e-15)
+    # freq = |Im| / (2 pi): the same two roundings as here. ratio = -Re / |lambda|: Re and
+    # Im carry one and three roundings, hypot and the division two more (zeta = 0: exact).
+    np.testing.assert_allclose(freq, omega_d / (2 * math.pi), rtol=2 * gamma(2))
+    np.testing.assert_allclose(ratio, zeta, rtol=gamma(8), atol=0.0)
 
 
 def test_modal_properties_special_cases() -> None:
     lam = np.array([-4.0, 3.0, 0.0, 2.5j, -2.5j])
     freq, ratio = br.modal_properties(lam)
-    np.testing.assert_allclose(freq, [0.0, 0.0, 0.0, 2.5 / (2 * math.pi), 2.5 / (2 * math.pi)])
+    f = 2.5 / (2 * math.pi)
+    np.testing.assert_allclose(freq, [0.0, 0.0, 0.0, f, f], rtol=2 * gamma(2), atol=0.0)
     assert ratio[0] == 1.0 and ratio[1] == -1.0 and math.isnan(ratio[2])
     assert ratio[3] == 0.0 and ratio[4] == 0.0
     freq2, ratio2 = br.modal_properties(np.full((2, 3), -1.0 + 1.0j))
     assert freq2.shape == (2, 3) and ratio2.shape == (2, 3)
-    np.testing.assert_allclose(ratio2, 1 / math.sqrt(2), rtol=1e-15)
+    np.testing.assert_allclose(ratio2, 1 / math.sqrt(2), rtol=2 * gamma(3))
     freq3, _ = br.modal_properties([1j * 2 * math.pi])
-    assert freq3[0] == pytest.approx(1.0, rel=1e-15)
+    assert freq3[0] == pytest.approx(1.0, rel=gamma(2))
 
 
 def test_modal_properties_of_the_default_hunting_mode(default_params: BogieParams) -> None:
     lam = br.eigenvalues(default_params, 55.0)
     freq, ratio = br.modal_properties(lam)
-    assert ratio[0] > 0.0 and ratio[0] == pytest.approx(-lam[0].real / abs(lam[0]), rel=1e-15)
-    assert freq[0] == pytest.approx(abs(lam[0].imag) / (2 * math.pi), rel=1e-15)
+    # The same formulas (two or three roundings) on either side.
+    assert ratio[0] > 0.0 and ratio[0] == pytest.approx(-lam[0].real / abs(lam[0]), rel=gamma(6))
+    assert freq[0] == pytest.approx(abs(lam[0].imag) / (2 * math.pi), rel=gamma(4))
     lam65 = br.eigenvalues(default_params, 65.0)
     assert br.modal_properties(lam65)[1][0] < 0.0  # growing above V_cr

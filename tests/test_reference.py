@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from param_sets import WINDOW_SET
+from rounding import EPS, eigen_conditions, gamma
 
 from bogie_rs.reference import (
     creepages,
@@ -23,6 +24,7 @@ from bogie_rs.reference import (
     damping_matrices,
     eigenvalues,
     expm,
+    linear,
     mass_matrix,
     max_real_part,
     residual,
@@ -74,10 +76,43 @@ def central_jacobian(f: Callable[[np.ndarray], np.ndarray], x: np.ndarray) -> np
     return np.column_stack(columns)
 
 
-def assert_matrix_close(actual: np.ndarray, expected: np.ndarray) -> None:
-    """Entry-wise comparison, with an absolute floor of 1e-10 * max |entry|."""
-    scale = max(np.abs(expected).max(), 1.0)
-    np.testing.assert_allclose(actual, expected, rtol=1e-7, atol=1e-10 * scale)
+#: Roundings in one component of residual(): about a dozen terms, each a product of up
+#: to four factors, the creep forces a chain of a few more.
+RESIDUAL_OPS = 24
+#: Step of central_jacobian, relative to 1 + |x_j|.
+STEP = 1e-3
+
+
+def residual_scale(
+    p: types.SimpleNamespace, V: float, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+) -> np.ndarray:
+    """Per equation, the sum of the magnitudes of residual()'s terms,
+    ``|M| |qdd| + (|C0| + |C1| / V) |qd| + |K| |q|``: its rounding error is at most
+    ``gamma(RESIDUAL_OPS)`` times this."""
+    C0, C1 = damping_matrices(p)
+    return (
+        np.abs(mass_matrix(p)) @ np.abs(qdd)
+        + (np.abs(C0) + np.abs(C1) / V) @ np.abs(qd)
+        + np.abs(stiffness_matrix(p)) @ np.abs(q)
+    )
+
+
+def jacobian_noise(scale: np.ndarray, x: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """Rounding bound on central_jacobian() of the (linear) residual, entry by entry: the
+    two evaluations' errors, ``gamma(RESIDUAL_OPS) * scale_i`` each (``scale`` taken at
+    the perturbed points), over ``2 h``; and the difference, the division and the step
+    ``(x + h) - (x - h)`` (not exactly ``2 h``: off by up to ``U (|x_j| + h)``), relative to
+    the entry. No truncation error: the residual is linear."""
+    h = STEP * (1.0 + np.abs(x))
+    step = 2 * EPS * (np.abs(x) + h) / h + gamma(3)
+    return gamma(RESIDUAL_OPS) * scale[:, None] / h[None, :] + step[None, :] * np.abs(expected)
+
+
+def assert_matrix_close(actual: np.ndarray, expected: np.ndarray, noise: np.ndarray) -> None:
+    """Entry-wise comparison within a rounding bound ``noise`` (same shape)."""
+    assert actual.shape == expected.shape == noise.shape
+    bad = np.abs(actual - expected) > noise
+    assert not bad.any(), (np.argwhere(bad), actual[bad], expected[bad], noise[bad])
 
 
 # ---------------------------------------------------------------------------
@@ -86,14 +121,17 @@ def assert_matrix_close(actual: np.ndarray, expected: np.ndarray) -> None:
 
 
 def jacobians(p: types.SimpleNamespace, V: float, rng: np.random.Generator):
-    """Numerical Jacobians of residual() w.r.t. qdd, qd and q at a random point."""
+    """Numerical Jacobians of residual() w.r.t. qdd, qd and q at a random point, and the
+    terms' scale of residual() over the perturbed points (for :func:`jacobian_noise`)."""
     q = rng.normal(scale=1e-3, size=4)
     qd = rng.normal(scale=1e-2, size=4)
     qdd = rng.normal(scale=1e-1, size=4)
     J_qdd = central_jacobian(lambda x: residual(p, V, q, qd, x), qdd)
     J_qd = central_jacobian(lambda x: residual(p, V, q, x, qdd), qd)
     J_q = central_jacobian(lambda x: residual(p, V, x, qd, qdd), q)
-    return J_qdd, J_qd, J_q
+    wider = [np.abs(x) + STEP * (1.0 + np.abs(x)) for x in (q, qd, qdd)]
+    scale = residual_scale(p, V, *wider)
+    return J_qdd, J_qd, J_q, (scale, q, qd, qdd)
 
 
 PARAMETER_CASES = ["default"] + [f"random-{seed}" for seed in range(6)]
@@ -110,25 +148,31 @@ def params_for_case(case: str) -> types.SimpleNamespace:
 def test_matrices_equal_jacobians_of_residual(case: str, V: float) -> None:
     p = params_for_case(case)
     rng = np.random.default_rng(1000 + int(V * 100))
-    J_qdd, J_qd, J_q = jacobians(p, V, rng)
+    J_qdd, J_qd, J_q, (scale, q, qd, qdd) = jacobians(p, V, rng)
     C0, C1 = damping_matrices(p)
-    assert_matrix_close(J_qdd, mass_matrix(p))
-    assert_matrix_close(J_qd, C0 + C1 / V)
-    assert_matrix_close(J_q, stiffness_matrix(p))
+    for J, x, M in ((J_qdd, qdd, mass_matrix(p)), (J_qd, qd, C0 + C1 / V), (J_q, q, None)):
+        expected = stiffness_matrix(p) if M is None else M
+        assert_matrix_close(J, expected, jacobian_noise(scale, x, expected))
 
 
 def test_damping_split_from_two_speeds() -> None:
     """C0 and C1 individually, from the Jacobians at two speeds."""
     p = random_params(np.random.default_rng(7))
     v1, v2 = 3.0, 90.0
-    J1 = jacobians(p, v1, np.random.default_rng(1))[1]
-    J2 = jacobians(p, v2, np.random.default_rng(2))[1]
+    _, J1, _, (s1, _, x1, _) = jacobians(p, v1, np.random.default_rng(1))
+    _, J2, _, (s2, _, x2, _) = jacobians(p, v2, np.random.default_rng(2))
     C1_est = (J1 - J2) / (1.0 / v1 - 1.0 / v2)
     C0_est = J1 - C1_est / v1
     C0, C1 = damping_matrices(p)
-    assert_matrix_close(C1_est, C1)
-    scale = np.abs(C1).max() / v1
-    np.testing.assert_allclose(C0_est, C0, rtol=1e-6, atol=1e-9 * scale)
+    # The two Jacobians' rounding bounds carried through the two linear combinations
+    # (plus their own few roundings, relative to the terms).
+    n1, n2 = jacobian_noise(s1, x1, C0 + C1 / v1), jacobian_noise(s2, x2, C0 + C1 / v2)
+    noise_c1 = (n1 + n2) / abs(1.0 / v1 - 1.0 / v2) + gamma(4) * (np.abs(J1) + np.abs(J2)) / abs(
+        1.0 / v1 - 1.0 / v2
+    )
+    assert_matrix_close(C1_est, C1, noise_c1)
+    noise_c0 = n1 + noise_c1 / v1 + gamma(2) * (np.abs(J1) + np.abs(C1_est) / v1)
+    assert_matrix_close(C0_est, C0, noise_c0)
 
 
 def test_residual_is_linear_and_zero_at_rest() -> None:
@@ -140,7 +184,12 @@ def test_residual_is_linear_and_zero_at_rest() -> None:
     y = [rng.normal(size=4) * 1e-3 for _ in range(3)]
     lhs = residual(p, 30.0, *(2.0 * a - 3.0 * b for a, b in zip(x, y, strict=True)))
     rhs = 2.0 * residual(p, 30.0, *x) - 3.0 * residual(p, 30.0, *y)
-    np.testing.assert_allclose(lhs, rhs, rtol=1e-10, atol=1e-6)
+    # Each of the three evaluations rounds within gamma(RESIDUAL_OPS) of its terms' scale;
+    # the combinations 2 a - 3 b add a few roundings of the same scale.
+    scale = residual_scale(
+        p, 30.0, *(2.0 * np.abs(a) + 3.0 * np.abs(b) for a, b in zip(x, y, strict=True))
+    )
+    assert np.all(np.abs(lhs - rhs) <= 3 * gamma(RESIDUAL_OPS + 3) * scale)
 
 
 @pytest.mark.parametrize("name", ["K", "C0", "C1"])
@@ -148,7 +197,7 @@ def test_jacobian_comparison_detects_a_single_sign_error(name: str) -> None:
     """The comparison above can fail: flipping any nonzero entry is caught."""
     p = random_params(np.random.default_rng(11))
     V = 40.0
-    _, J_qd, J_q = jacobians(p, V, np.random.default_rng(12))
+    _, J_qd, J_q, (scale, q, qd, _) = jacobians(p, V, np.random.default_rng(12))
     C0, C1 = damping_matrices(p)
     K = stiffness_matrix(p)
     matrices = {"K": K, "C0": C0, "C1": C1}
@@ -158,9 +207,10 @@ def test_jacobian_comparison_detects_a_single_sign_error(name: str) -> None:
         wrong[name][i, j] *= -1.0
         with pytest.raises(AssertionError):
             if name == "K":
-                assert_matrix_close(J_q, wrong["K"])
+                assert_matrix_close(J_q, wrong["K"], jacobian_noise(scale, q, wrong["K"]))
             else:
-                assert_matrix_close(J_qd, wrong["C0"] + wrong["C1"] / V)
+                expected = wrong["C0"] + wrong["C1"] / V
+                assert_matrix_close(J_qd, expected, jacobian_noise(scale, qd, expected))
 
 
 def test_creepage_symmetries() -> None:
@@ -171,8 +221,10 @@ def test_creepage_symmetries() -> None:
     assert set(xi) == {"xi_x", "xi_y", "xi_s"}
     for arr in xi.values():
         assert arr.shape == (4,)
-    np.testing.assert_allclose(xi["xi_x"][3], -xi["xi_x"][0], rtol=1e-14)
-    np.testing.assert_allclose(xi["xi_x"][2], -xi["xi_x"][1], rtol=1e-14)
+    # The same terms with the opposite sign, summed in another order: equal within the
+    # rounding of a few operations (gamma(8)) of the terms' sizes (eq 5a: 1 + S psi / ...).
+    np.testing.assert_allclose(xi["xi_x"][3], -xi["xi_x"][0], rtol=gamma(8))
+    np.testing.assert_allclose(xi["xi_x"][2], -xi["xi_x"][1], rtol=gamma(8))
     assert xi["xi_y"][0] == xi["xi_y"][3] and xi["xi_y"][1] == xi["xi_y"][2]
     assert xi["xi_s"][0] == xi["xi_s"][3] and xi["xi_s"][1] == xi["xi_s"][2]
 
@@ -201,8 +253,12 @@ def test_state_matrix_solves_equations_of_motion(V: float) -> None:
     eta_dot = A @ eta
     np.testing.assert_array_equal(eta_dot[:4], eta[4:])
     r = residual(p, V, eta[:4], eta[4:], eta_dot[4:])
-    forces = np.abs(stiffness_matrix(p) @ eta[:4]).max()
-    np.testing.assert_allclose(r, 0.0, atol=1e-10 * forces)
+    # Zero up to the residual's own rounding and the error of eta_dot = A eta carried
+    # through M: A's entries (M^-1 K, M^-1 C by a 4 x 4 solve) and the 8-term products
+    # round within gamma(16) of |A| |eta|.
+    scale = residual_scale(p, V, eta[:4], eta[4:], eta_dot[4:])
+    carried = np.abs(mass_matrix(p)) @ (np.abs(A) @ np.abs(eta))[4:]
+    assert np.all(np.abs(r) <= gamma(RESIDUAL_OPS) * scale + gamma(16) * carried)
 
 
 def test_eigenvalues_sorted_and_complete() -> None:
@@ -211,9 +267,11 @@ def test_eigenvalues_sorted_and_complete() -> None:
     assert lam.shape == (8,) and np.iscomplexobj(lam)
     keys = [(-z.real, -z.imag) for z in lam]
     assert keys == sorted(keys)
+    # The same LAPACK call on the same matrix, only sorted: the same values. LAPACK returns
+    # the eigenvalues of a real matrix in exact conjugate pairs.
     direct = np.linalg.eigvals(state_matrix(p, 59.22))
-    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(direct), rtol=1e-12)
-    np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(lam.conj()), rtol=1e-12)
+    np.testing.assert_array_equal(np.sort_complex(lam), np.sort_complex(direct))
+    np.testing.assert_array_equal(np.sort_complex(lam), np.sort_complex(lam.conj()))
     assert max_real_part(p, 59.22) == lam[0].real
 
 
@@ -222,11 +280,27 @@ def test_eigenvalues_sorted_and_complete() -> None:
 # ---------------------------------------------------------------------------
 
 
+def squarings(A: np.ndarray) -> int:
+    """The number s of squarings expm() applies to A (``||A 2^-s||_1 <= theta_13``)."""
+    norm = float(np.linalg.norm(A, 1))
+    return max(0, math.ceil(math.log2(norm / linear._THETA_13))) if norm > 0.0 else 0
+
+
+def expm_rtol(A: np.ndarray) -> float:
+    """Rounding bound on expm(A), relative to the norm of the result: the [13/13] Pade
+    approximant of ``A 2^-s`` (13 matrix powers summed and one n x n solve) rounds within
+    ``(13 + n) EPS`` of its size, and each of the s squarings ``R <- R R`` doubles the
+    relative error it inherits (``(R + E)^2 = R^2 + R E + E R + ...``) and adds
+    ``gamma(n)``: ``(13 + n) 2^s EPS`` in all."""
+    return (linear._PADE_DEGREE + len(A)) * 2 ** squarings(A) * EPS
+
+
 @pytest.mark.parametrize("w", [0.0, 1e-3, 1.0, 7.5, 100.0, 1e4])
 def test_expm_rotation_generator(w: float) -> None:
     G = np.array([[0.0, -w], [w, 0.0]])
     expected = np.array([[math.cos(w), -math.sin(w)], [math.sin(w), math.cos(w)]])
-    np.testing.assert_allclose(expm(G), expected, atol=1e-13 * max(1.0, w))
+    # |exp(G)| = 1; cos and sin of the libm are within an ulp.
+    np.testing.assert_allclose(expm(G), expected, rtol=0, atol=expm_rtol(G) + EPS)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -237,18 +311,31 @@ def test_expm_diagonalisable(seed: int) -> None:
     d = rng.uniform(-20.0, 3.0, size=n)
     A = W @ np.diag(d) @ np.linalg.inv(W)
     expected = W @ np.diag(np.exp(d)) @ np.linalg.inv(W)
-    np.testing.assert_allclose(expm(A), expected, rtol=1e-11, atol=1e-12 * np.abs(expected).max())
+    # expm's bound, plus the expected value's: the inverse of W is off by up to
+    # n kappa_1(W) EPS (relative), and so is the product W diag(e^d) W^-1.
+    noise = expm_rtol(A) + 2 * n * np.linalg.cond(W, 1) * EPS
+    np.testing.assert_allclose(expm(A), expected, rtol=0, atol=noise * np.abs(expected).max())
 
 
 def test_expm_nilpotent_scalar_complex_and_inverse() -> None:
     N = np.triu(np.arange(1.0, 17.0).reshape(4, 4), k=1)
+    # The series has integer entries over 2 and 6, rounded within gamma(4) of the terms.
     series = np.eye(4) + N + N @ N / 2 + N @ N @ N / 6
-    np.testing.assert_allclose(expm(N), series, rtol=1e-14)
-    np.testing.assert_allclose(expm(np.array([[-3.2]])), [[math.exp(-3.2)]], rtol=1e-14)
-    np.testing.assert_allclose(expm(np.array([[2.0j]])), [[np.exp(2.0j)]], rtol=1e-14)
+    tol = (expm_rtol(N) + gamma(4)) * np.abs(series).max()
+    np.testing.assert_allclose(expm(N), series, rtol=0, atol=tol)
+    for z in (np.array([[-3.2]]), np.array([[2.0j]])):
+        exact = np.exp(z)  # within an ulp (libm)
+        np.testing.assert_allclose(expm(z), exact, rtol=expm_rtol(z) + EPS)
     np.testing.assert_array_equal(expm(np.zeros((3, 3))), np.eye(3))
     A = state_matrix(make_params(), 55.0) * 0.01
-    np.testing.assert_allclose(expm(A) @ expm(-A), np.eye(8), atol=1e-12)
+    F, G = expm(A), expm(-A)
+    # F G - I: the product rounds within gamma(n) |F| |G|, and each factor's own error
+    # (expm_rtol of it, relative) enters times the other factor: in the 1-norm,
+    # ||F G - I|| <= (gamma(n) + 2 expm_rtol(A)) || |F| |G| ||. (The 1e-12 this replaces
+    # held on some processors only: OpenBLAS's kernels round |F| |G| ~ 1e5 differently.)
+    product = np.linalg.norm(np.abs(F) @ np.abs(G), 1)
+    bound = (gamma(len(A)) + 2 * expm_rtol(A)) * product
+    assert np.linalg.norm(F @ G - np.eye(8), 1) <= bound
     with pytest.raises(ValueError):
         expm(np.zeros((2, 3)))
 
@@ -258,7 +345,14 @@ def test_expm_of_state_matrix_against_eigendecomposition() -> None:
     lam, W = np.linalg.eig(A)
     for t in (0.01, 0.3, 2.0):
         expected = (W @ np.diag(np.exp(lam * t)) @ np.linalg.inv(W)).real
-        np.testing.assert_allclose(expm(A * t), expected, atol=1e-10 * np.abs(expected).max())
+        # expm's bound, plus the eigendecomposition's: LAPACK's eigenpairs are exact for
+        # A + E, ||E|| <= n^2 EPS ||B|| in the balanced B (tests/rounding.py), which moves
+        # each e^(lambda t) by t kappa ||E|| relative; the products with W and W^-1 round
+        # within n kappa_1(W) EPS.
+        _, kappa, norm_b = eigen_conditions(A)
+        exponent = 8**2 * EPS * norm_b * float(kappa.max()) * t
+        noise = expm_rtol(A * t) + 2 * 8 * np.linalg.cond(W, 1) * EPS + exponent
+        np.testing.assert_allclose(expm(A * t), expected, atol=noise * np.abs(expected).max())
 
 
 X0 = np.array([1e-3, -5e-4, 2e-3, 0.0, 0.0, 0.01, 0.0, -0.02])

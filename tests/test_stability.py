@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import random_param_sets
 from param_sets import NARROW_SET, WINDOW_SET
+from rounding import EPS, boundary_rtol, crossing, gamma
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -19,7 +20,6 @@ from bogie_rs.stability import DEFAULT_V_MAX, LEAD_RATIO
 
 Intervals = list[tuple[float, float]]
 
-REL_TOL = 1e-9
 COARSE_GRID = 600  # reference grid spacing 0.5 m/s up to 300 m/s
 FINE_GRID = 12000  # 0.025 m/s: used only when the coarse grid missed a narrow window
 
@@ -63,6 +63,20 @@ N_CHUNKS = 10
 CHUNK = len(REGULAR_SETS) // N_CHUNKS
 
 
+def boundary_tolerance(p: BogieParams, V: float) -> float:
+    """The relative rounding bound on a stability boundary at V (tests/rounding.py): two
+    backward-stable solvers' bound on the crossing eigenvalue over its speed derivative,
+    plus the reference's bisection tolerance. 0.0 and v_max are exact ends."""
+    return boundary_rtol(lambda v: ref.state_matrix(p, v), V)
+
+
+def probe(p: BogieParams, V: float, offset: float) -> float:
+    """A relative offset from a boundary at which its side is decided: the given one, or
+    four times the boundary's rounding bound where that is larger (there the crossing
+    eigenvalue's real part exceeds both solvers' errors)."""
+    return max(offset, 4.0 * boundary_tolerance(p, V))
+
+
 def relative_difference(actual: float, expected: float) -> float:
     if actual == expected:
         return 0.0
@@ -80,27 +94,31 @@ def reference_intervals(p: BogieParams, v_max: float, expected_count: int) -> In
     return intervals
 
 
-def interval_disagreement(actual: Intervals, expected: Intervals) -> float:
-    """Worst relative difference of the boundaries (inf if the structure differs)."""
+def interval_disagreement(actual: Intervals, expected: Intervals, p: BogieParams) -> float:
+    """Worst relative difference of the boundaries over their rounding bounds
+    (:func:`boundary_tolerance` at the expected boundary; inf if the structure differs or
+    an exact end, 0.0 or v_max, is not matched exactly): at most 1 when they agree."""
     if len(actual) != len(expected):
         return math.inf
     worst = 0.0
     for (a, b), (c, d) in zip(actual, expected, strict=True):
-        worst = max(worst, relative_difference(a, c), relative_difference(b, d))
+        for x, y in ((a, c), (b, d)):
+            diff = relative_difference(x, y)
+            if diff:
+                worst = max(worst, diff / boundary_tolerance(p, y))
     return worst
 
 
 def compare_with_reference(p: BogieParams, v_max: float = DEFAULT_V_MAX) -> float:
     rust = br.stability_intervals(p, v_max)
     expected = reference_intervals(p, v_max, len(rust))
-    worst = interval_disagreement(rust, expected)
-    assert worst < REL_TOL, (p, rust, expected)
+    worst = interval_disagreement(rust, expected, p)
+    assert worst <= 1.0, (p, rust, expected)
     v_cr = br.critical_speed(p, v_max)
     assert v_cr == (rust[0][0] if rust else math.inf)
-    assert relative_difference(v_cr, expected[0][0] if expected else math.inf) < REL_TOL
     if rust:
         assert rust[-1][1] <= v_max
-        if expected[-1][1] == pytest.approx(v_max, rel=1e-15):
+        if expected[-1][1] == v_max:
             assert rust[-1][1] == v_max  # still unstable at v_max: ends exactly there
     for a, b in rust:
         assert 0.0 <= a < b <= v_max
@@ -139,7 +157,8 @@ def test_random_sets_cover_all_outcomes() -> None:
 def test_critical_speed_against_reference_critical_speed() -> None:
     for p in REGULAR_SETS[:40]:
         expected = ref.critical_speed(p, n_grid=COARSE_GRID)
-        assert relative_difference(br.critical_speed(p), expected) < REL_TOL, p
+        diff = relative_difference(br.critical_speed(p), expected)
+        assert diff == 0.0 or diff <= boundary_tolerance(p, expected), p
 
 
 @pytest.mark.parametrize("v_max", [45.0, 80.0, 140.0])
@@ -178,7 +197,7 @@ def test_qr_failure_set_matches_reference() -> None:
     p = BogieParams(**QR_FAILURE_SET)
     expected = ref.stability_intervals(p, n_grid=COARSE_GRID)
     assert len(expected) == 1 and expected[0][0] == pytest.approx(272.22, abs=0.01)
-    assert interval_disagreement(br.stability_intervals(p), expected) < REL_TOL
+    assert interval_disagreement(br.stability_intervals(p), expected, p) <= 1.0
 
 
 # ---------------------------------------------------------------------------------------
@@ -194,7 +213,8 @@ def test_spectral_abscissa_changes_sign_at_every_boundary() -> None:
             for V, entering in ((a, True), (b, False)):
                 if V in (0.0, DEFAULT_V_MAX):
                     continue
-                below, above = V * (1 - 1e-7), V * (1 + 1e-7)
+                d = probe(p, V, 1e-7)
+                below, above = V * (1 - d), V * (1 + d)
                 for f in (max_real, ref.max_real_part):
                     if entering:
                         assert f(p, below) < 0.0 < f(p, above), (p, V)
@@ -209,7 +229,8 @@ def test_stable_below_critical_speed_on_a_grid() -> None:
     for p in REGULAR_SETS[:30]:
         v_cr = br.critical_speed(p)
         top = min(v_cr, DEFAULT_V_MAX)
-        speeds = np.linspace(0.2, top * (1 - 1e-6), 50)
+        d = probe(p, v_cr, 1e-6) if v_cr < DEFAULT_V_MAX else 1e-6
+        speeds = np.linspace(0.2, top * (1 - d), 50)
         assert np.all(br.eigenvalues(p, speeds)[:, 0].real < 0.0), p
 
 
@@ -230,13 +251,16 @@ def test_hopf_points_are_crossings_of_the_imaginary_axis(index: int) -> None:
     assert speeds == sorted(speeds) and all(0.0 < v <= DEFAULT_V_MAX for v in speeds)
     for h in points:
         assert isinstance(h, br.HopfPoint) and h.eigenvalue.imag > 0.0
-        assert h.frequency == pytest.approx(h.eigenvalue.imag / (2 * math.pi), rel=1e-15)
+        assert h.frequency == pytest.approx(h.eigenvalue.imag / (2 * math.pi), rel=gamma(2))
         lam = ref.eigenvalues(p, h.speed)
-        radius = float(np.abs(lam).max())
         z = nearest(lam, h.eigenvalue)
-        assert abs(z - h.eigenvalue) < 1e-8 * radius and abs(z.real) < 1e-9 * radius, (h, z)
-        below = nearest(ref.eigenvalues(p, h.speed * (1 - 1e-6)), h.eigenvalue).real
-        above = nearest(ref.eigenvalues(p, h.speed * (1 + 1e-6)), h.eigenvalue).real
+        # Within two solvers' bound on the crossing eigenvalue (rounding.crossing), once
+        # for the eigenvalue and once for the core's speed error times dlambda/dV.
+        _, bound, _ = crossing(lambda v: ref.state_matrix(p, v), h.speed)
+        assert abs(z - h.eigenvalue) <= 2 * bound and abs(z.real) <= 2 * bound, (h, z, bound)
+        d = probe(p, h.speed, 1e-6)
+        below = nearest(ref.eigenvalues(p, h.speed * (1 - d)), h.eigenvalue).real
+        above = nearest(ref.eigenvalues(p, h.speed * (1 + d)), h.eigenvalue).real
         if h.destabilising:
             assert below < 0.0 < above, (h, below, above)
         else:
@@ -278,7 +302,9 @@ def test_hopf_points_of_the_default_set(default_params: BogieParams) -> None:
     assert points[0].frequency == pytest.approx(5.84, abs=0.005)
     short = br.hopf_points(default_params, v_max=100.0)
     assert len(short) == 1 and short[0].destabilising
-    assert short[0].speed == pytest.approx(points[0].speed, rel=1e-11)
+    # Another scan (other shifts) of the same crossing: within its rounding bound.
+    tol = boundary_tolerance(default_params, points[0].speed)
+    assert short[0].speed == pytest.approx(points[0].speed, rel=tol)
 
 
 # ---------------------------------------------------------------------------------------
@@ -294,7 +320,7 @@ def test_window_set_restabilises() -> None:
     assert a1 == pytest.approx(85.87, abs=0.01) and b1 == pytest.approx(102.91, abs=0.01)
     assert a2 == pytest.approx(153.20, abs=0.01) and b2 == 300.0
     expected = ref.stability_intervals(p, n_grid=2000)
-    assert interval_disagreement(intervals, expected) < REL_TOL
+    assert interval_disagreement(intervals, expected, p) <= 1.0
     assert br.critical_speed(p) == a1
     points = br.hopf_points(p)
     assert [(h.speed, h.destabilising) for h in points] == [(a1, True), (b1, False), (a2, True)]
@@ -306,7 +332,7 @@ def test_window_set_restabilises() -> None:
         (80.0, []),
     ]:
         got = br.stability_intervals(p, v_max=v_max)
-        assert interval_disagreement(got, truncated) < 1e-11, (v_max, got)
+        assert interval_disagreement(got, truncated, p) <= 1.0, (v_max, got)
         if got and truncated[-1][1] == v_max:
             assert got[-1][1] == v_max
     assert br.critical_speed(p, v_max=80.0) == math.inf
@@ -323,12 +349,12 @@ def test_narrow_window_missed_by_a_coarse_grid_is_found() -> None:
     assert a2 == pytest.approx(145.34, abs=0.01) and b2 == 300.0
     # a coarse reference grid (1 m/s) sees only the upper interval ...
     coarse = ref.stability_intervals(p, v_max=300.0, n_grid=300)
-    assert len(coarse) == 1 and relative_difference(coarse[0][0], a2) < REL_TOL
+    assert len(coarse) == 1 and interval_disagreement(intervals[1:], coarse, p) <= 1.0
     # ... a fine reference grid and the bisection confirm the window
     local = ref.stability_intervals(p, v_max=95.0, n_grid=101, v_min=94.0)
-    assert interval_disagreement(intervals[:1], local) < REL_TOL
+    assert interval_disagreement(intervals[:1], local, p) <= 1.0
     fine = ref.stability_intervals(p, v_max=300.0, n_grid=6000)
-    assert interval_disagreement(intervals, fine) < REL_TOL
+    assert interval_disagreement(intervals, fine, p) <= 1.0
     assert ref.max_real_part(p, 0.5 * (a1 + b1)) > 0.0
     assert ref.max_real_part(p, 94.0) < 0.0 and ref.max_real_part(p, 95.0) < 0.0
     assert br.critical_speed(p) == a1
@@ -344,13 +370,15 @@ def test_narrow_window_missed_by_a_coarse_grid_is_found() -> None:
 def test_default_critical_speed_and_frequency(default_params: BogieParams) -> None:
     v_cr = br.critical_speed(default_params)
     assert v_cr == pytest.approx(59.22, abs=0.005)
-    assert relative_difference(v_cr, ref.critical_speed(default_params)) < 1e-12
+    expected = ref.critical_speed(default_params)
+    assert relative_difference(v_cr, expected) <= boundary_tolerance(default_params, expected)
     assert br.stability_intervals(default_params) == [(v_cr, 300.0)]
     mode = br.critical_mode(default_params)
     assert mode is not None
     assert mode.frequency == pytest.approx(5.84, abs=0.005)
     hunting = ref.eigenvalues(default_params, v_cr)[0]
-    assert abs(complex(mode.eigenvalue) - hunting) < 1e-9 * abs(hunting)
+    _, bound, _ = crossing(lambda v: ref.state_matrix(default_params, v), v_cr)
+    assert abs(complex(mode.eigenvalue) - hunting) <= 2 * bound
 
 
 def mode_residual(p: BogieParams, mode: br.CriticalMode) -> float:
@@ -366,32 +394,43 @@ def check_mode(p: BogieParams, mode: br.CriticalMode) -> None:
     assert mode.shape.shape == (4,) and mode.shape.dtype == np.complex128
     assert mode.lead in {"front", "rear", "both"}
     assert mode.speed == br.critical_speed(p)
-    assert abs(mode.eigenvalue.real) < 1e-9 * abs(mode.eigenvalue) and mode.eigenvalue.imag > 0
-    assert mode_residual(p, mode) < 1e-10
+    # The core's Hopf eigenvalue i omega is off the reference's crossing eigenvalue by at
+    # most two solvers' bound (rounding.crossing). x = [q, lambda q] has the residual
+    # [0, M^-1 Q(lambda) q] (Q the 4 x 4 quadratic): the solve's backward error (n^2 EPS,
+    # n = 8 states), plus the eigenvalue's error times ||M^-1 Q'(lambda) q|| =
+    # ||(2 lambda + M^-1 C) q|| <= 3 ||A|| ||q|| <= 3 ||A|| ||x|| / |lambda|.
+    _, bound, _ = crossing(lambda v: ref.state_matrix(p, v), mode.speed)
+    assert abs(mode.eigenvalue.real) <= 2 * bound and mode.eigenvalue.imag > 0
+    residual_bound = 8**2 * EPS + 3 * 2 * bound / abs(mode.eigenvalue)
+    assert mode_residual(p, mode) <= residual_bound
     # the same eigen-equation with the reference's state matrix
     x = np.concatenate([mode.shape, mode.eigenvalue * mode.shape])
     A_ref = ref.state_matrix(p, mode.speed)
     r = np.linalg.norm(A_ref @ x - mode.eigenvalue * x) / (
         np.linalg.norm(A_ref, 2) * np.linalg.norm(x)
     )
-    assert r < 1e-10
+    assert r <= residual_bound + 2 * gamma(16)  # the two state matrices' own rounding
     # normalisation and the lead rule
     half_s = 0.5 * p.s
     amp_f = math.hypot(abs(mode.shape[0]), half_s * abs(mode.shape[2]))
     amp_r = math.hypot(abs(mode.shape[1]), half_s * abs(mode.shape[3]))
-    assert amp_f == pytest.approx(mode.amplitude_front, rel=1e-12)
-    assert amp_r == pytest.approx(mode.amplitude_rear, rel=1e-12)
-    assert max(amp_f, amp_r) == pytest.approx(1.0, rel=1e-12)
+    # The same formula (two moduli, a product, a hypot: within gamma(6)) on either side;
+    # the scaling to 1 divides by it (one rounding more).
+    assert amp_f == pytest.approx(mode.amplitude_front, rel=2 * gamma(6))
+    assert amp_r == pytest.approx(mode.amplitude_rear, rel=2 * gamma(6))
+    assert max(amp_f, amp_r) == pytest.approx(1.0, rel=gamma(14))
     if amp_f >= LEAD_RATIO * amp_r:
         assert mode.lead == "front"
     elif amp_r >= LEAD_RATIO * amp_f:
         assert mode.lead == "rear"
     else:
         assert mode.lead == "both"
-    np.testing.assert_allclose(mode.amplitude, np.abs(mode.shape), rtol=1e-15)
+    np.testing.assert_array_equal(mode.amplitude, np.abs(mode.shape))  # its definition
     if abs(mode.shape[0]) > 1e-6:
-        assert mode.shape[0].real > 0.0 and abs(mode.shape[0].imag) < 1e-12
-        assert abs(mode.phase_deg[0]) < 1e-9
+        # Rotated to phase 0 by a complex multiplication: the imaginary part left is its
+        # rounding, gamma(4) of the modulus; the phase is atan2 of that.
+        assert mode.shape[0].real > 0.0 and abs(mode.shape[0].imag) <= gamma(4) * abs(mode.shape[0])
+        assert abs(mode.phase_deg[0]) <= math.degrees(gamma(5))
     assert mode.lead in mode.describe() or "both" in mode.describe()
 
 
@@ -457,11 +496,13 @@ def test_stable_up_to_v_max(default_params: BogieParams) -> None:
 
 def test_v_max_just_above_the_critical_speed(default_params: BogieParams) -> None:
     v_cr = br.critical_speed(default_params)
-    top = v_cr * (1 + 1e-9)
+    d = probe(default_params, v_cr, 1e-9)
+    top = v_cr * (1 + d)
     got = br.stability_intervals(default_params, v_max=top)
     assert len(got) == 1 and got[0][1] == top
-    assert got[0][0] == pytest.approx(v_cr, rel=1e-11)
-    assert br.critical_speed(default_params, v_max=v_cr * (1 - 1e-9)) == math.inf
+    # another scan of the same crossing: within its rounding bound
+    assert got[0][0] == pytest.approx(v_cr, rel=boundary_tolerance(default_params, v_cr))
+    assert br.critical_speed(default_params, v_max=v_cr * (1 - d)) == math.inf
 
 
 def divergent_default() -> BogieParams:

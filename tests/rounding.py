@@ -1,0 +1,169 @@
+"""Rounding bounds for the floating-point comparisons of the test suite.
+
+Every tolerance of the suite follows from a rounding bound: the machine epsilon times the
+norms involved, times a stated constant for the operation count or times a condition
+number. None comes from what one processor printed: OpenBLAS and NumPy pick their kernels
+(FMA or not, 128, 256 or 512-bit) by processor, so results that pass through NumPy's
+linear algebra differ in the last bits from one x86-64 processor to the next; only bounds
+hold on all of them.
+
+Conventions: ``EPS = 2**-52`` (NumPy's ``finfo(float).eps``, twice the unit roundoff
+``U = 2**-53``); ``gamma(k) = k U / (1 - k U)`` bounds the relative error of a sum or
+dot product of ``k`` terms, or of ``k`` chained operations (Higham, Accuracy and Stability
+of Numerical Algorithms, 2nd ed., section 3.1).
+
+Eigenvalues: the Hessenberg reduction and QR iteration (LAPACK's ``dgeev`` in NumPy, the
+Rust core's own) on the balanced matrix ``B = D^-1 A D`` are backward stable: they return
+the exact eigenvalues of ``B + E`` with ``||E||_2 <= n^2 EPS ||B||_2`` (Wilkinson's
+``p(n) = n^2`` for the reduction and the sweeps, which also covers the two state
+matrices' own rounding, ``EPS |B|`` entry by entry). To first order a simple eigenvalue
+then moves by at most ``kappa ||E||_2``, with ``kappa = ||x|| ||y|| / |y^H x|`` its
+condition number (``x``, ``y`` its right and left eigenvectors in ``B``). Two such solvers
+differ by at most twice that (:func:`eigenvalue_bounds`). On the 1200 (set, speed) pairs
+of tests/test_model.py the largest difference is 0.2 of this bound (a check that the
+bound is not vacuous, not where it comes from).
+
+Stability boundaries: a boundary ``V`` is where the spectral abscissa ``alpha(V)`` crosses
+zero. An error ``delta`` in ``alpha`` moves the computed crossing by
+``delta / |alpha'(V)|``, so the two solvers' boundaries differ by at most their
+eigenvalue bound over ``|Re dlambda/dV|`` (:func:`boundary_rtol`), plus the reference's
+bisection tolerance.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from scipy.linalg import matrix_balance
+
+#: Machine epsilon of float64, 2**-52.
+EPS = float(np.finfo(np.float64).eps)
+#: Unit roundoff, 2**-53.
+U = EPS / 2.0
+
+#: Relative bisection tolerance of ``bogie_rs.reference.stability_intervals`` and
+#: ``critical_speed`` (their ``xtol``): the bracket is narrower than this relative to
+#: its speed, and its midpoint is returned.
+REFERENCE_XTOL = 1e-13
+
+
+def gamma(k: int) -> float:
+    """Higham's ``gamma_k = k U / (1 - k U)``: the relative error bound of ``k`` chained
+    roundings (a sum or dot product of ``k`` terms, a product of ``k`` factors)."""
+    assert k * U < 1.0
+    return k * U / (1.0 - k * U)
+
+
+def eigen_conditions(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """The eigenvalues of ``A``, their condition numbers in the balanced matrix
+    ``B = D^-1 A D`` (powers of two, as LAPACK's and the core's balancing), and
+    ``||B||_2``. ``kappa`` is ``inf`` where the eigenvector matrix is singular (a
+    defective eigenvalue)."""
+    A = np.asarray(A, dtype=np.float64)
+    B, _ = matrix_balance(A, permute=False, separate=True)
+    lam, W = np.linalg.eig(B)
+    try:
+        Y = np.linalg.inv(W)  # rows: the left eigenvectors, scaled so that Y W = I
+    except np.linalg.LinAlgError:
+        return lam, np.full(len(lam), np.inf), float(np.linalg.norm(B, 2))
+    kappa = np.linalg.norm(W, axis=0) * np.linalg.norm(Y, axis=1)
+    return lam, kappa, float(np.linalg.norm(B, 2))
+
+
+def eigenvalue_bounds(A: np.ndarray, solvers: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """The eigenvalues of ``A`` (NumPy) and, for each, the first-order bound on the
+    difference between ``solvers`` backward-stable QR solvers' values of it:
+    ``solvers * n^2 * EPS * ||B||_2 * kappa`` (module docstring). Sorted as NumPy returns
+    them."""
+    lam, kappa, norm_b = eigen_conditions(A)
+    return lam, solvers * len(lam) ** 2 * EPS * norm_b * kappa
+
+
+def crossing(state_matrix: Callable[[float], np.ndarray], V: float) -> tuple[complex, float, float]:
+    """At a stability boundary ``V``: the crossing eigenvalue (the one nearest the
+    imaginary axis), the bound on its real part from two solvers (as
+    :func:`eigenvalue_bounds`), and ``|Re dlambda/dV|`` (first-order perturbation with
+    ``dA/dV`` from a central difference: ``A(V)`` is ``A0 + A1 / V`` in both contact
+    laws, so the difference's truncation error is ``O(h^2)``, far below what a tolerance
+    needs)."""
+    A = np.asarray(state_matrix(V), dtype=np.float64)
+    B, (d, _) = matrix_balance(A, permute=False, separate=True)
+    h = 1e-6 * V
+    dA = (np.asarray(state_matrix(V + h)) - np.asarray(state_matrix(V - h))) / (2.0 * h)
+    dB = dA * d[None, :] / d[:, None]
+    lam, W = np.linalg.eig(B)
+    Y = np.linalg.inv(W)
+    i = int(np.argmin(np.abs(lam.real)))
+    kappa = float(np.linalg.norm(W[:, i]) * np.linalg.norm(Y[i, :]))
+    bound = 2 * len(lam) ** 2 * EPS * float(np.linalg.norm(B, 2)) * kappa
+    slope = abs(complex(Y[i, :] @ dB @ W[:, i]).real)
+    return complex(lam[i]), bound, slope
+
+
+def boundary_rtol(state_matrix: Callable[[float], np.ndarray], V: float) -> float:
+    """Relative tolerance on a stability boundary at ``V`` m/s found by the core and by
+    the reference's bisection: the two solvers' bound on the crossing eigenvalue's real
+    part over ``V |Re dlambda/dV|``, plus the bisection's tolerance. ``inf`` for a
+    tangential crossing (``Re dlambda/dV = 0``: the boundary is not determined)."""
+    _, bound, slope = crossing(state_matrix, V)
+    if slope == 0.0:
+        return float("inf")
+    return bound / (V * slope) + REFERENCE_XTOL
+
+
+#: Roundings in one entry of the matrices of eqs 7-10 and of A(V) = M^-1 (...): the
+#: longest entry, ``k_s l^2 / 4 + 2 k_x s_a^2 + K_b + f11 s l delta0 / (2 r0)``, takes 14
+#: operations, the division by the mass one more (the creep coefficients ``mu Q`` one).
+MATRIX_OPS = 16
+
+
+def term_scales(
+    p: object, f11: float | None = None, f22: float | None = None, f23: float = 0.0
+) -> dict[str, np.ndarray]:
+    """The sum of the magnitudes of the terms of every entry of M, C0, C1 and K
+    (eqs 7-10, the core's and the reference's layout; creep coefficients ``mu Q`` unless
+    given), and of the state matrix's lower blocks ``M^-1 K``, ``M^-1 C0``, ``M^-1 C1``
+    (keys "M", "C0", "C1", "K", "A_K", "A_C0", "A_C1"). An entry computed in another order
+    differs by at most ``gamma(MATRIX_OPS)`` times this: cancellation within an entry
+    (``k_s l / 2 - 2 f22``, ``k_s l^2 / 4 - K_b``) makes the entry itself no scale."""
+    g = {n: abs(float(getattr(p, n))) for n in ("m_f", "m_r", "I_f", "I_r", "k_x", "k_y")}
+    g.update({n: abs(float(getattr(p, n))) for n in ("c_x", "c_y", "k_s", "c_s", "K_b")})
+    g.update({n: abs(float(getattr(p, n))) for n in ("s", "s_a", "l", "r0", "delta0")})
+    fx = abs(f11) if f11 is not None else abs(float(p.mu_x) * float(p.Q))  # type: ignore[attr-defined]
+    fy = abs(f22) if f22 is not None else abs(float(p.mu_y) * float(p.Q))  # type: ignore[attr-defined]
+    fs = abs(f23)
+    l, s, s_a = g["l"], g["s"], g["s_a"]  # noqa: E741 (the paper's symbol)
+    cone = fx * s * g["delta0"] / g["r0"]
+    a_c, b_c = 2 * g["c_y"] + g["c_s"], g["c_s"] * l / 2
+    h_c = g["c_s"] * l**2 / 4
+    y_c = h_c + 2 * g["c_x"] * s_a**2
+    a_k, b_k = 2 * g["k_y"] + g["k_s"], g["k_s"] * l / 2
+    h_k = g["k_s"] * l**2 / 4 + g["K_b"]
+    y_k = h_k + 2 * g["k_x"] * s_a**2
+    M = np.diag([g["m_f"], g["m_r"], g["I_f"], g["I_r"]])
+    C0 = np.array(
+        [[a_c, g["c_s"], b_c, b_c], [g["c_s"], a_c, b_c, b_c], [b_c, b_c, y_c, h_c],
+         [b_c, b_c, h_c, y_c]]
+    )  # fmt: skip
+    C1 = np.array(
+        [[2 * fy, 0, fy * l + 2 * fs, 0], [0, 2 * fy, 0, fy * l + 2 * fs],
+         [0, 0, fx * s**2 / 2, 0], [0, 0, 0, fx * s**2 / 2]]
+    )  # fmt: skip
+    K = np.array(
+        [[a_k, g["k_s"], b_k + 2 * fy, b_k], [g["k_s"], a_k, b_k, b_k + 2 * fy],
+         [b_k + cone, b_k, y_k + cone * l / 2, h_k], [b_k, b_k + cone, h_k, y_k + cone * l / 2]]
+    )  # fmt: skip
+    inv_m = 1.0 / np.diag(M)[:, None]
+    return {"M": M, "C0": C0, "C1": C1, "K": K, "A_K": inv_m * K, "A_C0": inv_m * C0,
+            "A_C1": inv_m * C1}  # fmt: skip
+
+
+def state_matrix_scale(p: object, V: float, **creep: float) -> np.ndarray:
+    """:func:`term_scales` of the whole 8 x 8 state matrix ``A(V)`` of eq 15 (the upper
+    blocks are exact: 0 and I)."""
+    t = term_scales(p, **creep)
+    out = np.zeros((8, 8))
+    out[4:, :4] = t["A_K"]
+    out[4:, 4:] = t["A_C0"] + t["A_C1"] / V
+    return out
