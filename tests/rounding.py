@@ -167,3 +167,48 @@ def state_matrix_scale(p: object, V: float, **creep: float) -> np.ndarray:
     out[4:, :4] = t["A_K"]
     out[4:, 4:] = t["A_C0"] + t["A_C1"] / V
     return out
+
+
+def hertz_rtol(theta: float, hertz: str = "exact") -> float:
+    """Rounding bound on the difference of two computations of Hertz's m and n at the
+    angle ``theta`` (rad), relative.
+
+    ``hertz="shabana"``: both sides evaluate eq 13 in the same order (the same rounded
+    ``theta - pi/2``), each term within gamma(8); relative to m or n that is
+    ``gamma(8)`` times the terms' magnitudes over the value (the terms cancel in part at
+    small angles).
+
+    ``hertz="exact"``: ``(8 L + 16) EPS`` with
+    ``L = |ln tan(theta / 2)|``. Each side solves for the eccentricity in a logarithmic
+    variable (the reference in ``ln k'`` to ``4 EPS |ln k'|``, ``|ln k'| <= 4 L / 3``; the
+    core in ``ln(1 - e^2)`` to a few ulps), which enters ``m^3``, ``n^3`` with weight up to
+    2 (so ``ln m``, ``ln n`` with 2/3): ``4 L EPS``; and evaluates the elliptic integrals
+    (AGM or Carlson's duplication: contractions, which do not accumulate rounding) and the
+    cube roots within ``8 EPS``. Against mpmath at 40 digits both sides are within 6.3 EPS
+    from 1e-9 rad to pi/2 (a check that the bound is not vacuous)."""
+    if hertz == "shabana":
+        from bogie_rs.reference.contact import hertz_mn_shabana, shabana_constants
+
+        c = shabana_constants()
+        t = abs(np.tan(theta - 0.5 * np.pi))
+        m, n = hertz_mn_shabana(theta)
+        terms_m = abs(c["A_m"]) * t + abs(c["B_m"]) / theta ** c["C_m"] + abs(c["D_m"])
+        first = 1.0 / abs(c["A_n"] * -t + 1.0)  # 1 / (A_n tan + 1): error (1 + |A_n tan|) first^2
+        terms_n = first**2 * (1.0 + abs(c["A_n"]) * t) + abs(c["B_n"]) * theta ** c["C_n"]
+        terms_n += abs(c["D_n"])
+        return 2.0 * gamma(8) * max(terms_m / abs(m), terms_n / abs(n))
+    return (8.0 * abs(np.log(np.tan(0.5 * theta))) + 16.0) * EPS
+
+
+def contact_rtol(theta: float, hertz: str = "exact") -> float:
+    """Rounding bound on two computations of a contact patch's semi-axes, Hertz
+    coefficients, Kalker coefficients and creep coefficients f11, f22, f23 (relative), at
+    the patch's angle ``theta``: the reference takes ``theta = acos(K4 / K3)``, which
+    turns the ratio's rounding into ``U / (theta sin theta)`` relative (the core's
+    ``2 atan(sqrt(A / B))`` is well conditioned), ``|d ln m / d ln theta| <= 1``; the
+    Hertz bound on top; the Kalker coefficients move with ``a / b`` by less than its error
+    (``|d ln C / d ln(a/b)| < 1``) plus their spline's rounding (a tridiagonal solve over
+    the table's nodes and a cubic: ``gamma(40)`` each side); ``f = G a b C`` sums three of
+    these."""
+    geometry = hertz_rtol(theta, hertz) + EPS / (theta * np.sin(theta)) + gamma(16)
+    return 3.0 * geometry + 2.0 * gamma(40)

@@ -4,16 +4,13 @@
 :mod:`bogie_rs.reference.nonlinear` (independent pure-Python implementations) and against
 the data files ``hertz_mn_table.csv`` and ``kalker_coefficients.csv``.
 
-Measured worst disagreements (Rust vs reference, this file's samples):
-
-- contact_patch, 300 random cases x {exact, shabana}: 2.5e-15 relative; a wider
-  sweep (rail head radius 1e-5 .. 1e5 m, yaw up to 0.78 rad, circular contact) stays
-  below 1.2e-12, so there is no region of disagreement for contact_patch;
-- hertz_coefficients(theta): ~2e-13 at theta = 0.5 deg; small angles were once lost to
-  the cancellation in ``(1 + cos theta) / (1 - cos theta)`` (the core now uses
-  ``cot^2(theta/2)``), which the small-theta tests below guard against;
-- kalker_coefficients: exact (0 difference) at the 57 distinct table nodes, 5e-16
-  relative at 500 random a/b in [0.05, 20] and nu in [0, 0.5].
+Tolerances are rounding bounds (tests/rounding.py): hertz_rtol for m and n (the
+eccentricity solved in a logarithmic variable, ``(8 |ln tan(theta/2)| + 16) EPS``; small
+angles were once lost to the cancellation in ``(1 + cos theta) / (1 - cos theta)``, the
+core now uses ``cot^2(theta/2)``, which the small-theta tests below guard against);
+contact_rtol for whole patches and creep coefficients; a few roundings (gamma) for the
+Kalker spline and the formulas restated here. Values printed in the data files are
+compared to their printed precision.
 """
 
 from __future__ import annotations
@@ -25,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rounding import contact_rtol, gamma, hertz_rtol
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -92,14 +90,13 @@ CONTACTS = random_contacts(seed=4242, n=300)
 
 @pytest.mark.parametrize("hertz", ["exact", "shabana"])
 def test_contact_patch_equals_reference_on_random_cases(hertz: str) -> None:
-    worst = {k: 0.0 for k in PATCH_FIELDS}
     for Q, r_w, r_rail, E, nu, yaw in CONTACTS:
         got = br.contact_patch(Q, r_w, r_rail, E, nu, hertz, yaw=yaw)
         exp = ref_contact.contact_patch(Q, r_w, r_rail, E=E, nu=nu, hertz=hertz, yaw=yaw)
+        tol = contact_rtol(exp["theta"], hertz)
         for k in PATCH_FIELDS:
-            worst[k] = max(worst[k], rel_diff(getattr(got, k), exp[k]))
-        assert got.a_over_b == pytest.approx(exp["a"] / exp["b"], rel=1e-13)
-    assert max(worst.values()) < 1e-10, worst  # measured: 2.5e-15
+            assert rel_diff(getattr(got, k), exp[k]) <= tol, (k, got, exp)
+        assert got.a_over_b == pytest.approx(exp["a"] / exp["b"], rel=tol)
 
 
 def test_random_cases_cover_both_ellipse_orientations() -> None:
@@ -130,8 +127,9 @@ def test_random_cases_cover_both_ellipse_orientations() -> None:
 def test_contact_patch_equals_reference_at_edges(hertz: str, r_rail: float, yaw: float) -> None:
     got = br.contact_patch(60e3, 0.45, r_rail, 2.1e11, 0.3, hertz, yaw=yaw)
     exp = ref_contact.contact_patch(60e3, 0.45, r_rail, hertz=hertz, yaw=yaw)
+    tol = contact_rtol(exp["theta"], hertz)
     for k in PATCH_FIELDS:
-        assert getattr(got, k) == pytest.approx(exp[k], rel=1e-10), k
+        assert getattr(got, k) == pytest.approx(exp[k], rel=tol, abs=0.0), k
 
 
 def test_contact_patch_default_values() -> None:
@@ -141,9 +139,10 @@ def test_contact_patch_default_values() -> None:
     assert c.a > c.b  # rail head 0.30 m < wheel 0.45 m: longer axis rolling
     G = 2.1e11 / (2 * 1.3)
     ab = c.a * c.b
-    assert c.f11 == pytest.approx(G * ab * c.C11, rel=1e-14)
-    assert c.f22 == pytest.approx(G * ab * c.C22, rel=1e-14)
-    assert c.f23 == pytest.approx(G * ab**1.5 * c.C23, rel=1e-14)
+    # the same products (up to five roundings) in the core and here
+    assert c.f11 == pytest.approx(G * ab * c.C11, rel=2 * gamma(5))
+    assert c.f22 == pytest.approx(G * ab * c.C22, rel=2 * gamma(5))
+    assert c.f23 == pytest.approx(G * ab**1.5 * c.C23, rel=2 * gamma(6))
 
 
 def test_contact_patch_yaw_is_even() -> None:
@@ -151,7 +150,8 @@ def test_contact_patch_yaw_is_even() -> None:
     minus = br.contact_patch(60e3, 0.45, 0.3, yaw=-0.02)
     centred = br.contact_patch(60e3, 0.45, 0.3)
     for k in PATCH_FIELDS:
-        assert getattr(plus, k) == pytest.approx(getattr(minus, k), rel=1e-14), k
+        # the yaw enters through an even function of it: the same operands, bitwise
+        assert getattr(plus, k) == getattr(minus, k), k
     assert plus.theta != centred.theta
 
 
@@ -180,13 +180,11 @@ def test_hertz_shabana_matches_table_fit_columns(row: dict[str, str]) -> None:
 
 
 def test_hertz_exact_equals_reference_at_table_angles() -> None:
-    worst = 0.0
     for row in HERTZ_ROWS:
         theta = math.radians(float(row["theta_deg"]))
         m, n = br.hertz_coefficients(theta)
         m_ref, n_ref = ref_contact.hertz_mn_exact(theta)
-        worst = max(worst, rel_diff(m, m_ref), rel_diff(n, n_ref))
-    assert worst < 1e-12  # measured: 2e-13 (at 0.5 deg)
+        assert max(rel_diff(m, m_ref), rel_diff(n, n_ref)) <= hertz_rtol(theta), theta
 
 
 @pytest.mark.parametrize("hertz", ["exact", "shabana"])
@@ -194,12 +192,11 @@ def test_hertz_equals_reference_at_random_angles(hertz: str) -> None:
     """Random theta between 0.5 deg (the table's smallest angle) and pi/2."""
     rng = np.random.default_rng(77)
     thetas = np.concatenate([rng.uniform(math.radians(0.5), math.pi / 2, 400), [math.pi / 2]])
-    worst = 0.0
     for theta in thetas:
         m, n = br.hertz_coefficients(float(theta), hertz)
         m_ref, n_ref = ref_contact.hertz_mn(float(theta), hertz)
-        worst = max(worst, rel_diff(m, m_ref), rel_diff(n, n_ref))
-    assert worst < 1e-12  # measured: 1.8e-13 (near 0.5 deg)
+        tol = hertz_rtol(float(theta), hertz)
+        assert max(rel_diff(m, m_ref), rel_diff(n, n_ref)) <= tol, theta
 
 
 @pytest.mark.parametrize("hertz", ["exact", "shabana"])
@@ -207,20 +204,21 @@ def test_hertz_accurate_at_small_theta(hertz: str) -> None:
     for theta in (1e-4, 1e-5, 1e-6):
         m, n = br.hertz_coefficients(theta, hertz)
         m_ref, n_ref = ref_contact.hertz_mn(theta, hertz)
-        assert max(rel_diff(m, m_ref), rel_diff(n, n_ref)) < 1e-12, theta
+        assert max(rel_diff(m, m_ref), rel_diff(n, n_ref)) <= hertz_rtol(theta, hertz), theta
 
 
 def test_hertz_accepts_tiny_theta() -> None:
     m, n = br.hertz_coefficients(1e-9, "exact")
     m_ref, n_ref = ref_contact.hertz_mn_exact(1e-9)
-    assert m == pytest.approx(m_ref, rel=1e-12)
-    assert n == pytest.approx(n_ref, rel=1e-12)
+    assert m == pytest.approx(m_ref, rel=hertz_rtol(1e-9))
+    assert n == pytest.approx(n_ref, rel=hertz_rtol(1e-9))
 
 
 def test_hertz_circle() -> None:
     m, n = br.hertz_coefficients(math.pi / 2)
-    assert m == pytest.approx(1.0, abs=1e-15)
-    assert n == pytest.approx(1.0, abs=1e-15)
+    # 1 exactly in theory; E(0) = pi / 2 and the cube root round within hertz_rtol
+    assert m == pytest.approx(1.0, rel=hertz_rtol(math.pi / 2), abs=0.0)
+    assert n == pytest.approx(1.0, rel=hertz_rtol(math.pi / 2), abs=0.0)
 
 
 @pytest.mark.parametrize("theta", [0.0, -0.1, 1.6, math.pi, math.nan, math.inf])
@@ -266,19 +264,22 @@ def test_kalker_exact_at_table_nodes(
     assert isinstance(got, tuple) and len(got) == 3
     for g, e in zip(got, expected, strict=True):
         assert isinstance(g, float)
-        assert g == pytest.approx(e, rel=1e-14)  # measured: exact
+        # At a node the spline returns the node's value; ln(a/b) of a b/a row is within
+        # an ulp of the table's abscissa, which moves the value by |x C'/C| < 1 ulp.
+        assert g == pytest.approx(e, rel=gamma(4))
 
 
 def test_kalker_equals_reference_at_random_points() -> None:
     rng = np.random.default_rng(5)
     ratios = np.exp(rng.uniform(math.log(0.05), math.log(20.0), 500))
     nus = rng.uniform(0.0, 0.5, 500)
-    worst = 0.0
     for g, nu in zip(ratios, nus, strict=True):
         got = br.kalker_coefficients(float(g), float(nu))
         exp = ref_contact.kalker_coefficients(float(g), float(nu))
-        worst = max(worst, *(rel_diff(a, b) for a, b in zip(got, exp, strict=True)))
-    assert worst < 1e-12  # measured: 5e-16
+        # the spline (tridiagonal solve and cubic, gamma(40)) and the quadratic in nu
+        # (gamma(8)) on either side
+        worst = max(rel_diff(a, b) for a, b in zip(got, exp, strict=True))
+        assert worst <= 2 * gamma(48), (g, nu, got, exp)
     assert (ratios < 0.1).any() and (ratios > 10.0).any()  # the clamped ranges are sampled
 
 
@@ -286,10 +287,11 @@ def test_kalker_equals_reference_at_random_points() -> None:
 def test_kalker_clamped_outside_table(nu: float) -> None:
     low = br.kalker_coefficients(0.1, nu)
     high = br.kalker_coefficients(10.0, nu)
+    # clamped to the end node: the same evaluation, bitwise
     for g in (0.0999, 0.05, 1e-3, 1e-300):
-        assert br.kalker_coefficients(g, nu) == pytest.approx(low, rel=1e-15, abs=0.0)
+        assert br.kalker_coefficients(g, nu) == low
     for g in (10.001, 20.0, 1e3, 1e300):
-        assert br.kalker_coefficients(g, nu) == pytest.approx(high, rel=1e-15, abs=0.0)
+        assert br.kalker_coefficients(g, nu) == high
     # Inside the table the coefficients still move.
     assert br.kalker_coefficients(0.11, nu) != low
     assert br.kalker_coefficients(9.0, nu) != high
@@ -352,10 +354,12 @@ def test_mu_from_contact_and_linearised_creep_equal_reference(hertz: str) -> Non
     for p in sets:
         got = br.linearised_creep(p, hertz)
         exp = ref_nonlinear.linearised_creep(p, hertz)
-        assert got == pytest.approx(exp, rel=1e-12)
+        theta = ref_contact.contact_patch(p.Q, p.r0, p.rail_head_radius, E=p.E, nu=p.nu)["theta"]
+        tol = contact_rtol(theta, hertz)
+        assert got == pytest.approx(exp, rel=tol)
         mu = br.mu_from_contact(p, hertz)
-        assert mu == pytest.approx(ref_nonlinear.mu_from_contact(p, hertz), rel=1e-12)
-        assert mu == pytest.approx((got[0] / p.Q, got[1] / p.Q), rel=1e-15)
+        assert mu == pytest.approx(ref_nonlinear.mu_from_contact(p, hertz), rel=tol + gamma(1))
+        assert mu == pytest.approx((got[0] / p.Q, got[1] / p.Q), rel=gamma(1))  # f / Q
 
 
 def test_linearised_creep_is_the_centred_contact_patch() -> None:

@@ -6,16 +6,17 @@ time responses (``simulate(contact="kalker")``) against
 :func:`bogie_rs.reference.nonlinear.simulate_kalker_rk4`; the paper's figures 2-3
 comparison (``compare_models``); contact histories; error handling.
 
-Measured worst disagreements (Rust vs reference, this file's samples):
+Tolerances are rounding bounds (tests/rounding.py):
 
-- state matrices, 51 sets x {exact, shabana}: 1.5e-15 of the largest entry (the test
-  uses 1e-12 of each row's largest entry: the reference's central differences of a
-  right-hand side that is linear once the creep coefficients are frozen are exact up to
-  rounding);
-- eigenvalues: 1.1e-14 of the spectral radius; critical speeds 2e-14 relative (default
-  set), 3.5e-14 (random sets) against a bisection on the reference's spectral abscissa;
-- RK4 responses: 1.0e-13 of the amplitude (default set, 65 m/s, 2 s), 2.3e-14 (55 m/s),
-  1.6e-14 on the random sets; dopri5 (rtol 1e-10) vs RK4 at dt = 1e-4: 3.3e-9.
+- state matrices: the reference's central differences of a right-hand side that is
+  linear once the creep coefficients are frozen are exact up to rounding, so both sides
+  are within gamma(MATRIX_OPS + 3) of each entry's terms, and the two sides' creep
+  coefficients (independent contact computations) differ by what they differ;
+- eigenvalues and critical speeds: two backward-stable solvers' bounds, as for the
+  simplified contact;
+- RK4 responses: the same scheme on the same right-hand side, each step within
+  gamma(RK4_OPS) of the state, over the number of steps;
+- dopri5 against a fine RK4: their truncation errors (not rounding), see the test.
 """
 
 from __future__ import annotations
@@ -24,7 +25,18 @@ import math
 
 import numpy as np
 import pytest
-from conftest import eigenvalue_disagreement, random_param_sets
+from conftest import eigenvalue_disagreement, match_eigenvalues, random_param_sets
+from rounding import (
+    EPS,
+    MATRIX_OPS,
+    boundary_rtol,
+    contact_rtol,
+    crossing,
+    eigenvalue_bounds,
+    gamma,
+    state_matrix_scale,
+    term_scales,
+)
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -34,6 +46,35 @@ from bogie_rs.reference.contact import contact_patch as ref_contact_patch
 
 RANDOM_SETS: list[BogieParams] = random_param_sets(seed=2718, n=50)
 HERTZ = ("exact", "shabana")
+#: Roundings of one RK4 step relative to the state: four stages, each a right-hand side
+#: (a MATRIX_OPS entry times an 8-term row) at a state offset by a stage, and the update's
+#: six-term sum.
+RK4_OPS = 4 * (MATRIX_OPS + 8 + 2) + 6
+
+
+def rk4_bound(steps: int) -> float:
+    """Rounding bound on two RK4 runs of the same equations relative to the amplitude:
+    gamma(RK4_OPS) per step, carried along by the response (which the amplitude
+    normalisation follows), over ``steps`` steps."""
+    return steps * gamma(RK4_OPS)
+
+
+def kalker_matrix(p: BogieParams, hertz: str = "exact"):  # type: ignore[no-untyped-def]
+    """V -> the reference's Kalker state matrix (for the rounding bounds)."""
+    return lambda v: ref_nonlinear.state_matrix_kalker(p, v, hertz)
+
+
+def creep_scale(p: BogieParams, V: float, hertz: str) -> np.ndarray:
+    """The state matrix's terms' magnitudes (rounding.state_matrix_scale) with the Kalker
+    creep coefficients, plus the part that the two sides' coefficients' difference moves
+    (the entries are linear in f11, f22, f23)."""
+    mine = br.linearised_creep(p, hertz)
+    theirs = ref_nonlinear.linearised_creep(p, hertz)
+    f11, f22, f23 = (float(x) for x in theirs)
+    scale = 2 * gamma(MATRIX_OPS + 3) * state_matrix_scale(p, V, f11=f11, f22=f22, f23=f23)
+    d11, d22, d23 = (abs(float(a) - float(b)) for a, b in zip(mine, theirs, strict=True))
+    moved = state_matrix_scale(p, V, f11=d11, f22=d22, f23=d23)
+    return scale + moved - state_matrix_scale(p, V, f11=0.0, f22=0.0, f23=0.0)
 
 
 def amplitude_error(actual: np.ndarray, expected: np.ndarray) -> float:
@@ -98,17 +139,18 @@ def envelope_ratio(y: np.ndarray, window: int) -> np.ndarray:
 @pytest.mark.parametrize("hertz", HERTZ)
 def test_state_matrix_equals_reference_on_random_sets(hertz: str) -> None:
     rng = np.random.default_rng(8 if hertz == "exact" else 9)
-    worst = 0.0
     for p in [BogieParams(), *RANDOM_SETS]:
         V = float(rng.uniform(5.0, 150.0))
         A = br.state_matrix(p, V, contact="kalker", hertz=hertz)
         R = ref_nonlinear.state_matrix_kalker(p, V, hertz)
         assert A.shape == (8, 8) and A.dtype == np.float64
-        row_scale = np.abs(R).max(axis=1, keepdims=True)
-        assert np.all(np.abs(A - R) <= 1e-12 * row_scale), (V, np.abs(A - R) / row_scale)
+        # The upper blocks are 0 and I on the core's side and 0 / (2 h), (2 h) / (2 h) on
+        # the reference's: exact. The lower blocks within creep_scale.
+        noise = creep_scale(p, V, hertz)
+        noise[:4] = 0.0
+        bad = np.abs(A - R) > noise
+        assert not bad.any(), (V, np.argwhere(bad), (A - R)[bad], noise[bad])
         np.testing.assert_array_equal(A == 0.0, R == 0.0)  # same sparsity
-        worst = max(worst, float(np.abs(A - R).max() / np.abs(R).max()))
-    assert worst < 1e-13  # measured: 1.5e-15
 
 
 @pytest.mark.parametrize("hertz", HERTZ)
@@ -120,20 +162,24 @@ def test_kalker_minus_spin_is_simplified_model_with_mu_from_contact(
     the spin term only adds 2 f23 / V to C[y_f, psi_f'] and C[y_r, psi_r']."""
     f11, f22, f23 = br.linearised_creep(p, hertz)
     mu_x, mu_y = br.mu_from_contact(p, hertz)
-    assert (mu_x * p.Q, mu_y * p.Q) == pytest.approx((f11, f22), rel=1e-15)
+    # mu = f / Q and back: two roundings
+    assert (mu_x * p.Q, mu_y * p.Q) == pytest.approx((f11, f22), rel=gamma(2))
     simple = p.replace(mu_x=mu_x, mu_y=mu_y)
     kal = br.system_matrices(p, contact="kalker", hertz=hertz)
     lin = br.system_matrices(simple)
     np.testing.assert_array_equal(kal.M, lin.M)
     np.testing.assert_array_equal(kal.C0, lin.C0)
-    np.testing.assert_allclose(kal.K, lin.K, rtol=0, atol=1e-14 * np.abs(kal.K).max())
+    # The same entries, with mu Q two roundings off f: within gamma(MATRIX_OPS + 2) of the
+    # terms on either side.
+    t = term_scales(p, f11=f11, f22=f22, f23=f23)
+    noise = 2 * gamma(MATRIX_OPS + 2)
+    assert np.all(np.abs(kal.K - lin.K) <= noise * t["K"])
     diff = kal.C1 - lin.C1
     spin = np.zeros((4, 4))
     spin[0, 2] = spin[1, 3] = 2.0 * f23
-    scale = np.abs(kal.C1).max()
-    np.testing.assert_allclose(diff, spin, rtol=0, atol=1e-14 * scale)
+    assert np.all(np.abs(diff - spin) <= noise * t["C1"] + gamma(1) * np.abs(diff))
     # ... and the spin term is far above that rounding.
-    assert 2.0 * f23 > 1e-8 * scale
+    assert 2.0 * f23 > 1e6 * noise * t["C1"].max()
 
     V = 50.0
     A = br.state_matrix(p, V, contact="kalker", hertz=hertz)
@@ -141,25 +187,26 @@ def test_kalker_minus_spin_is_simplified_model_with_mu_from_contact(
     expected = np.zeros((8, 8))
     expected[4, 6] = -2.0 * f23 / (V * p.m_f)
     expected[5, 7] = -2.0 * f23 / (V * p.m_r)
-    np.testing.assert_allclose(dA, expected, rtol=1e-9, atol=1e-14 * np.abs(A).max())
+    terms = state_matrix_scale(p, V, f11=f11, f22=f22, f23=f23)
+    bound = noise * terms + gamma(1) * np.abs(dA) + gamma(3) * np.abs(expected)
+    assert np.all(np.abs(dA - expected) <= bound)
 
 
 @pytest.mark.parametrize("hertz", HERTZ)
 def test_eigenvalues_equal_reference(hertz: str) -> None:
     speeds = np.array([5.0, 30.0, 59.0, 90.0, 200.0])
-    worst = 0.0
     for p in [BogieParams(), *RANDOM_SETS[:20]]:
         lam = br.eigenvalues(p, speeds, contact="kalker", hertz=hertz)
         assert lam.shape == (len(speeds), 8)
         for i, V in enumerate(speeds):
-            expected = np.linalg.eigvals(ref_nonlinear.state_matrix_kalker(p, float(V), hertz))
-            worst = max(worst, eigenvalue_disagreement(lam[i], expected))
-            assert lam[i, 0].real == pytest.approx(
-                expected.real.max(), abs=1e-12 * np.abs(expected).max()
-            )
+            # Two backward-stable solvers' bound, eigenvalue by eigenvalue (rounding.py).
+            R = ref_nonlinear.state_matrix_kalker(p, float(V), hertz)
+            expected, bound = eigenvalue_bounds(R)
+            got = match_eigenvalues(lam[i], expected)
+            assert np.all(np.abs(got - expected) <= bound), (p, V)
+            assert abs(lam[i, 0].real - expected.real.max()) <= bound.max()
         scalar = br.eigenvalues(p, float(speeds[2]), contact="kalker", hertz=hertz)
         np.testing.assert_array_equal(scalar, lam[2])
-    assert worst < 1e-10  # measured: 1.1e-14
 
 
 def test_kalker_eigenvalues_differ_from_simplified() -> None:
@@ -175,13 +222,13 @@ def test_critical_speed_default_set(hertz: str, expected: float) -> None:
     p = BogieParams()
     vcr = br.critical_speed(p, contact="kalker", hertz=hertz)
     assert vcr == pytest.approx(expected, abs=5e-3)  # 59.0522 and 58.9056 m/s
-    assert vcr == pytest.approx(ref_critical_speed(p, hertz), rel=1e-9)  # measured 2e-14
+    want = ref_critical_speed(p, hertz)
+    assert vcr == pytest.approx(want, rel=boundary_rtol(kalker_matrix(p, hertz), want))
     # Both below the simplified model's 59.22 m/s.
     assert vcr < br.critical_speed(p) - 0.1
 
 
 def test_critical_speed_equals_reference_bisection_on_random_sets() -> None:
-    worst = 0.0
     checked_positive = 0
     for p in RANDOM_SETS[:8]:
         got = br.critical_speed(p, contact="kalker")
@@ -190,9 +237,8 @@ def test_critical_speed_equals_reference_bisection_on_random_sets() -> None:
             assert got == exp
             continue
         checked_positive += 1
-        worst = max(worst, abs(got - exp) / exp)
+        assert abs(got - exp) <= boundary_rtol(kalker_matrix(p), exp) * exp, (p, got, exp)
     assert checked_positive >= 6
-    assert worst < 1e-9  # measured: 3.5e-14
 
 
 def test_hopf_points_and_critical_mode_against_reference() -> None:
@@ -204,20 +250,28 @@ def test_hopf_points_and_critical_mode_against_reference() -> None:
     intervals = br.stability_intervals(p, contact="kalker")
     assert intervals[0][0] == points[0].speed == br.critical_speed(p, contact="kalker")
     for h in points:
-        before = np.linalg.eigvals(ref_nonlinear.state_matrix_kalker(p, h.speed * (1 - 1e-7)))
-        after = np.linalg.eigvals(ref_nonlinear.state_matrix_kalker(p, h.speed * (1 + 1e-7)))
+        # probes beyond the boundary's rounding bound; the eigenvalue within two solvers'
+        # bound, once for the eigenvalue and once for the core's speed error
+        d = max(1e-7, 4 * boundary_rtol(kalker_matrix(p), h.speed))
+        before = np.linalg.eigvals(ref_nonlinear.state_matrix_kalker(p, h.speed * (1 - d)))
+        after = np.linalg.eigvals(ref_nonlinear.state_matrix_kalker(p, h.speed * (1 + d)))
         change = int((after.real > 0).sum()) - int((before.real > 0).sum())
         assert change == (2 if h.destabilising else -2), h
         at = np.linalg.eigvals(ref_nonlinear.state_matrix_kalker(p, h.speed))
         closest = at[np.argmin(np.abs(at - h.eigenvalue))]
-        assert abs(closest - h.eigenvalue) < 1e-9 * abs(h.eigenvalue)
+        _, bound, _ = crossing(kalker_matrix(p), h.speed)
+        assert abs(closest - h.eigenvalue) <= 2 * bound
 
     mode = br.critical_mode(p, contact="kalker")
     assert mode is not None
     A = ref_nonlinear.state_matrix_kalker(p, mode.speed)
     x = np.concatenate([mode.shape, mode.eigenvalue * mode.shape])
     residual = np.linalg.norm(A @ x - mode.eigenvalue * x)
-    assert residual < 1e-9 * np.linalg.norm(A) * np.linalg.norm(x)
+    # as tests/test_stability.py check_mode: the solve's backward error and the
+    # eigenvalue's error times ||M^-1 Q'(lambda) q|| <= 3 ||A|| ||x|| / |lambda|
+    _, bound, _ = crossing(kalker_matrix(p), mode.speed)
+    relative = 8**2 * EPS + 3 * 2 * bound / abs(mode.eigenvalue)
+    assert residual <= relative * np.linalg.norm(A, 2) * np.linalg.norm(x)
 
 
 # ---------------------------------------------------------------------------------------
@@ -243,14 +297,14 @@ def test_rk4_equals_reference(
     np.testing.assert_array_equal(sim.t, t_ref)
     assert sim.y.shape == (2001, 8) and sim.y.dtype == np.float64
     assert sim.contact == "kalker" and sim.hertz == "exact" and sim.method == "rk4"
-    assert amplitude_error(sim.y, y_ref) < 1e-9  # measured: 2.3e-14 (55), 1.0e-13 (65)
+    assert amplitude_error(sim.y, y_ref) <= rk4_bound(2000)
 
 
 @pytest.mark.parametrize("V", [55.0, 65.0])
 def test_response_is_genuinely_nonlinear(
     V: float, ref_runs: dict[float, tuple[np.ndarray, np.ndarray]]
 ) -> None:
-    """The state-dependent contact matters far above the 1e-9 tolerance above: the reference
+    """The state-dependent contact matters far above the rounding bound above: the reference
     response differs from RK4 on the frozen (linearised) Kalker model by ~1.2e-7 (55 m/s)
     and ~1.2e-5 (65 m/s) of the amplitude, and the Rust response follows the reference,
     not the frozen model."""
@@ -269,7 +323,7 @@ def test_rk4_shabana_equals_reference() -> None:
     _, y_ref = ref_nonlinear.simulate_kalker_rk4(p, 62.0, 0.4, 1e-3, x0, "shabana")
     sim = br.simulate(p, 62.0, 0.4, 1e-3, x0, contact="kalker", hertz="shabana")
     assert sim.hertz == "shabana"
-    assert amplitude_error(sim.y, y_ref) < 1e-9
+    assert amplitude_error(sim.y, y_ref) <= rk4_bound(400)
     exact = br.simulate(p, 62.0, 0.4, 1e-3, x0, contact="kalker")
     assert amplitude_error(exact.y, y_ref) > 1e-3  # the hertz keyword is used
 
@@ -279,7 +333,6 @@ def test_rk4_equals_reference_on_random_sets() -> None:
     random initial states; the step is capped by the spectral radius so that RK4 stays
     stable on the stiff low-speed sets. 300 steps each: the reference is slow."""
     rng = np.random.default_rng(2024)
-    worst = 0.0
     for p in RANDOM_SETS[20:25]:
         p = p.replace(
             E=float(rng.uniform(1.5e11, 2.5e11)),
@@ -297,9 +350,8 @@ def test_rk4_equals_reference_on_random_sets() -> None:
         t_ref, y_ref = ref_nonlinear.simulate_kalker_rk4(p, V, t_end, dt, x0, hertz)
         sim = br.simulate(p, V, t_end, dt, x0, contact="kalker", hertz=hertz)
         assert sim.y.shape == y_ref.shape
-        np.testing.assert_allclose(sim.t, t_ref, rtol=1e-15, atol=0)
-        worst = max(worst, amplitude_error(sim.y, y_ref))
-    assert worst < 1e-9  # measured: 1.6e-14
+        np.testing.assert_allclose(sim.t, t_ref, rtol=gamma(2), atol=0)  # k dt, or a sum
+        assert amplitude_error(sim.y, y_ref) <= rk4_bound(len(sim.t) - 1), p
 
 
 @pytest.mark.parametrize("V", [55.0, 65.0])
@@ -309,7 +361,15 @@ def test_dopri5_agrees_with_fine_rk4(V: float) -> None:
     dp = br.simulate(p, V, 2.0, 1e-4, method="dopri5", contact="kalker", rtol=1e-10, atol=1e-14)
     assert dp.method == "dopri5" and dp.y.shape == rk4.y.shape
     np.testing.assert_array_equal(dp.t, rk4.t)
-    assert amplitude_error(dp.y, rk4.y) < 1e-7  # measured: 3.3e-9 (55), 6.6e-10 (65)
+    # Truncation errors, not rounding: RK4's global error at dt is estimated from the run
+    # at 2 dt (Richardson, fourth order: (y_2dt - y_dt) / 15; twice that for the
+    # estimate's own error), and dopri5 keeps each accepted step's local error below
+    # rtol of the state, so its global error is at most rtol per accepted step.
+    coarse = br.simulate(p, V, 2.0, 2e-4, method="rk4", contact="kalker")
+    rk4_error = amplitude_error(coarse.y, rk4.y[::2]) / 15.0
+    assert dp.stats is not None
+    bound = 2.0 * rk4_error + dp.stats["accepted"] * 1e-10
+    assert amplitude_error(dp.y, rk4.y) <= bound
 
 
 def test_rk45_alias_is_dopri5() -> None:
@@ -383,7 +443,9 @@ def test_compare_models_is_consistent_with_simulate(
     diff = c.linear.y[:, :4] - c.kalker.y[:, :4]
     for i, k in enumerate(("y_f", "y_r", "psi_f", "psi_r")):
         assert c.peak[k] == np.abs(diff[:, i]).max()
-        assert c.rms[k] == pytest.approx(float(np.sqrt(np.mean(diff[:, i] ** 2))), rel=1e-12)
+        # a mean of n squares in another order: gamma(n + 2) relative, halved by the root
+        rms = float(np.sqrt(np.mean(diff[:, i] ** 2)))
+        assert c.rms[k] == pytest.approx(rms, rel=gamma(len(diff) + 3))
         assert c.peak_kalker[k] == np.abs(c.kalker.y[:, i]).max()
     assert "psi_r" in c.table()
 
@@ -420,28 +482,38 @@ def test_contact_history(hertz: str) -> None:
         front = p.delta0 * (y_f + p.l * psi_f / 2)
         rear = p.delta0 * (y_r - p.l * psi_r / 2)
         radii = np.array([p.r0 - front, p.r0 - rear, p.r0 + rear, p.r0 + front])
-        np.testing.assert_allclose(ch.radius[k], radii, rtol=1e-14, atol=0)
+        # r0 -+ delta0 (y + l psi / 2): five roundings on either side, |front| << r0
+        np.testing.assert_allclose(ch.radius[k], radii, rtol=2 * gamma(5), atol=0)
 
         q, qd = sim.y[k, :4], sim.y[k, 4:]
-        f11, f22, f23 = ref_nonlinear.creep_coefficients(p, q, hertz)
-        np.testing.assert_allclose(ch.f11[k], f11, rtol=1e-12)
-        np.testing.assert_allclose(ch.f22[k], f22, rtol=1e-12)
-        np.testing.assert_allclose(ch.f23[k], f23, rtol=1e-12)
         yaws = (psi_f, psi_r, psi_r, psi_f)
-        for i in range(4):
-            c = ref_contact_patch(
+        patches = [
+            ref_contact_patch(
                 p.Q, float(radii[i]), p.rail_head_radius, p.E, p.nu, hertz, float(yaws[i])
             )
-            assert ch.a[k, i] == pytest.approx(c["a"], rel=1e-12)
-            assert ch.b[k, i] == pytest.approx(c["b"], rel=1e-12)
+            for i in range(4)
+        ]
+        # every wheel's patch within the contact bound at its angle (tests/rounding.py)
+        tol = max(contact_rtol(c["theta"], hertz) for c in patches)
+        f11, f22, f23 = ref_nonlinear.creep_coefficients(p, q, hertz)
+        np.testing.assert_allclose(ch.f11[k], f11, rtol=tol)
+        np.testing.assert_allclose(ch.f22[k], f22, rtol=tol)
+        np.testing.assert_allclose(ch.f23[k], f23, rtol=tol)
+        for i, c in enumerate(patches):
+            assert ch.a[k, i] == pytest.approx(c["a"], rel=tol)
+            assert ch.b[k, i] == pytest.approx(c["b"], rel=tol)
 
+        # U = f11 xi_x, S = f22 xi_y + f23 xi_s: the coefficients' bound, plus the
+        # creepages' few roundings (eq 5: gamma(8) of their terms, whose size the largest
+        # of the four wheels' values carries: the wheels share the terms, signs apart)
         xi = ref_linear.creepages(p, V, q, qd)
         U = f11 * xi["xi_x"]
         S = f22 * xi["xi_y"] + f23 * xi["xi_s"]
-        scale_u = max(float(np.abs(U).max()), 1e-300)
-        scale_s = max(float(np.abs(S).max()), 1e-300)
-        np.testing.assert_allclose(ch.U[k], U, rtol=0, atol=1e-12 * scale_u)
-        np.testing.assert_allclose(ch.S[k], S, rtol=0, atol=1e-12 * scale_s)
+        terms_s = np.abs(f22 * xi["xi_y"]) + np.abs(f23 * xi["xi_s"])
+        scale_u = float(np.abs(U).max())
+        scale_s = float(terms_s.max())
+        np.testing.assert_allclose(ch.U[k], U, rtol=0, atol=(tol + gamma(8)) * scale_u)
+        np.testing.assert_allclose(ch.S[k], S, rtol=0, atol=(tol + gamma(8)) * scale_s)
     # The motion is large enough at 65 m/s for the radii to spread visibly (0.76 mm).
     assert np.ptp(ch.radius[:, 0]) > 5e-4
 
@@ -453,7 +525,11 @@ def test_contact_history_of_a_simplified_run() -> None:
     ch = sim.contact_history()
     k = 30
     f11, _, _ = ref_nonlinear.creep_coefficients(p, sim.y[k, :4], "exact")
-    np.testing.assert_allclose(ch.f11[k], f11, rtol=1e-12)
+    tol = max(
+        contact_rtol(ref_contact_patch(p.Q, float(r), p.rail_head_radius, p.E, p.nu)["theta"])
+        for r in ch.radius[k]
+    )
+    np.testing.assert_allclose(ch.f11[k], f11, rtol=tol)
 
 
 # ---------------------------------------------------------------------------------------

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from param_sets import WINDOW_SET
-from rounding import EPS, eigen_conditions, gamma
+from rounding import EPS, boundary_rtol, eigen_conditions, gamma
 
 from bogie_rs.reference import (
     creepages,
@@ -362,7 +362,7 @@ def test_rk4_time_grid() -> None:
     p = make_params()
     assert 0.3 / 0.1 < 3.0  # floating point: N must still be 3, not 2
     t, y = simulate_rk4(p, 55.0, 0.3, 0.1, X0)
-    np.testing.assert_allclose(t, 0.1 * np.arange(4), rtol=1e-15)
+    np.testing.assert_array_equal(t, np.arange(4) * 0.1)  # t_k = k dt, one rounding each
     assert y.shape == (4, 8)
     np.testing.assert_array_equal(y[0], X0)
     t, y = simulate_rk4(p, 55.0, 0.25, 0.1, X0)
@@ -373,9 +373,14 @@ def test_analytic_solution_at_zero_and_shape() -> None:
     p = make_params()
     y = simulate_analytic(p, 55.0, [0.0, 0.1, 0.2], X0)
     assert y.shape == (3, 8)
-    np.testing.assert_allclose(y[0], X0, rtol=1e-15)
-    # semigroup property: eta(0.2) = expm(0.1 A) eta(0.1)
-    np.testing.assert_allclose(y[2], expm(0.1 * state_matrix(p, 55.0)) @ y[1], rtol=1e-11)
+    np.testing.assert_array_equal(y[0], X0)  # expm(0) = I exactly (no squaring, c0 / c0)
+    # semigroup property: eta(0.2) = expm(0.1 A) eta(0.1), within the two sides' expm
+    # bounds (one of 0.2 A, two of 0.1 A) and the products' gamma(n), of the terms' size
+    A = state_matrix(p, 55.0)
+    E = expm(0.1 * A)
+    terms = np.abs(expm(0.2 * A)) @ np.abs(X0) + np.abs(E) @ (np.abs(E) @ np.abs(X0))
+    rel = expm_rtol(0.2 * A) + 2 * expm_rtol(0.1 * A) + 2 * gamma(8)
+    np.testing.assert_allclose(y[2], E @ y[1], rtol=0, atol=rel * terms.max())
 
 
 @pytest.mark.parametrize("V", [55.0, 65.0])
@@ -397,11 +402,18 @@ def test_rk4_converges_to_analytic_at_fourth_order(V: float) -> None:
 # ---------------------------------------------------------------------------
 
 
+def probe(p: types.SimpleNamespace, V: float, offset: float) -> float:
+    """A relative offset from a boundary V at which its side is decided: the given one, or
+    four times the boundary's rounding bound (tests/rounding.py) where that is larger."""
+    return max(offset, 4.0 * boundary_rtol(lambda v: state_matrix(p, v), V))
+
+
 def test_default_critical_speed_and_hunting_frequency() -> None:
     p = make_params()
     v_cr = critical_speed(p)
     assert abs(v_cr - 59.22) < 0.05
-    assert max_real_part(p, v_cr * (1 - 1e-10)) < 0.0 < max_real_part(p, v_cr * (1 + 1e-10))
+    d = probe(p, v_cr, 1e-10)
+    assert max_real_part(p, v_cr * (1 - d)) < 0.0 < max_real_part(p, v_cr * (1 + d))
     assert max_real_part(p, 0.99 * v_cr) < 0.0 < max_real_part(p, 1.01 * v_cr)
     hunting = eigenvalues(p, v_cr)[0]
     assert abs(hunting.imag / (2 * math.pi) - 5.84) < 0.05
@@ -417,10 +429,11 @@ def test_stable_up_to_v_max_gives_inf() -> None:
 def test_speed_grid() -> None:
     grid = speed_grid(300.0, 2000)
     assert grid.shape == (2000,)
-    np.testing.assert_allclose(grid, 300.0 * np.arange(1, 2001) / 2000, rtol=1e-14)
+    # lo + (v_max - lo) k / (n - 1) against v_max k / n: five roundings on each side
+    np.testing.assert_allclose(grid, 300.0 * np.arange(1, 2001) / 2000, rtol=gamma(10))
     assert grid[-1] == 300.0
     custom = speed_grid(10.0, 5, v_min=2.0)
-    np.testing.assert_allclose(custom, [2.0, 4.0, 6.0, 8.0, 10.0])
+    np.testing.assert_allclose(custom, [2.0, 4.0, 6.0, 8.0, 10.0], rtol=gamma(5))
     with pytest.raises(ValueError):
         speed_grid(10.0, 5, v_min=20.0)
 
@@ -431,9 +444,11 @@ def assert_consistent(p: types.SimpleNamespace, intervals, v_max: float, n_grid:
         assert a < b
         assert max_real_part(p, 0.5 * (a + b)) > 0.0
         if a > 0.0:
-            assert max_real_part(p, a * (1 - 1e-9)) < 0.0 < max_real_part(p, a * (1 + 1e-9))
+            d = probe(p, a, 1e-9)
+            assert max_real_part(p, a * (1 - d)) < 0.0 < max_real_part(p, a * (1 + d))
         if b < v_max:
-            assert max_real_part(p, b * (1 - 1e-9)) > 0.0 > max_real_part(p, b * (1 + 1e-9))
+            d = probe(p, b, 1e-9)
+            assert max_real_part(p, b * (1 - d)) > 0.0 > max_real_part(p, b * (1 + d))
             gap_end = nxt[0] if nxt else v_max
             assert max_real_part(p, 0.5 * (b + gap_end)) < 0.0
     for v in speed_grid(v_max, n_grid):
@@ -449,13 +464,21 @@ def test_stability_window_and_restabilisation() -> None:
     assert 80.0 < a1 < 90.0 < 100.0 < b1 < 110.0 < 140.0 < a2 < 170.0
     assert b2 == 300.0
     assert_consistent(p, intervals, 300.0, 400)
-    assert critical_speed(p) == pytest.approx(a1, rel=1e-12)
-    # the boundaries do not depend on the grid, only on the bisection
+
+    def bound(v: float) -> float:  # a boundary's rounding bound (tests/rounding.py)
+        return boundary_rtol(lambda u: state_matrix(p, u), v)
+
+    assert critical_speed(p) == pytest.approx(a1, rel=bound(a1))
+    # the boundaries do not depend on the grid, only on the bisection (whose brackets
+    # differ: within each boundary's bound)
     fine = stability_intervals(p, v_max=300.0, n_grid=2000)
-    np.testing.assert_allclose(np.array(fine), np.array(intervals), rtol=1e-11)
+    for x, y in zip(np.ravel(fine), np.ravel(intervals), strict=True):
+        assert x == y or abs(x - y) <= bound(y) * y
     # truncating v_max: window alone, or second interval ending at v_max
     window = stability_intervals(p, v_max=120.0, n_grid=300)
-    np.testing.assert_allclose(np.array(window), [[a1, b1]], rtol=1e-11)
+    assert len(window) == 1
+    for x, y in zip(window[0], (a1, b1), strict=True):
+        assert abs(x - y) <= bound(y) * y
     short = stability_intervals(p, v_max=200.0, n_grid=300)
     assert len(short) == 2 and short[1][1] == 200.0
 

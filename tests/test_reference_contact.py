@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rounding import EPS, MATRIX_OPS, gamma, hertz_rtol, state_matrix_scale
 
 from bogie_rs.reference import linear
 from bogie_rs.reference.contact import (
@@ -89,15 +90,18 @@ def test_elliptic_at_zero_is_half_pi() -> None:
 )
 def test_elliptic_published_values(m: float, K_ref: float, E_ref: float) -> None:
     K, E = elliptic_KE(math.sqrt(m))
-    assert K == pytest.approx(K_ref, rel=2e-15)
-    assert E == pytest.approx(E_ref, rel=2e-15)
+    # Published to 17 digits (1e-16 relative); the AGM (each step a contraction: its
+    # rounding does not accumulate), the tail sum and the division: 8 EPS.
+    assert K == pytest.approx(K_ref, rel=8 * EPS + 1e-16)
+    assert E == pytest.approx(E_ref, rel=8 * EPS + 1e-16)
 
 
 def test_elliptic_closed_form_singular_value() -> None:
     """K(sin 15 deg) = 3^(1/4) Gamma(1/3)^3 / (2^(7/3) pi) (singular value k_3)."""
     k = (math.sqrt(3.0) - 1.0) / (2.0 * math.sqrt(2.0))
     ref = 3.0**0.25 * math.gamma(1.0 / 3.0) ** 3 / (2.0 ** (7.0 / 3.0) * math.pi)
-    assert elliptic_KE(k)[0] == pytest.approx(ref, rel=1e-14)
+    # The closed form's ten roundings (libm's Gamma and powers within an ulp), the AGM's 8
+    assert elliptic_KE(k)[0] == pytest.approx(ref, rel=gamma(10) + 8 * EPS)
 
 
 def test_elliptic_small_modulus_series() -> None:
@@ -105,8 +109,9 @@ def test_elliptic_small_modulus_series() -> None:
     K, E = elliptic_KE(e)
     K_series = math.pi / 2 * (1 + e**2 / 4 + 9 * e**4 / 64)
     E_series = math.pi / 2 * (1 - e**2 / 4 - 3 * e**4 / 64)
-    assert K == pytest.approx(K_series, rel=1e-15)
-    assert E == pytest.approx(E_series, rel=1e-15)
+    # the AGM's 8 EPS, the series' six roundings, and its truncation (next term < e^6)
+    assert K == pytest.approx(K_series, rel=8 * EPS + gamma(6) + e**6)
+    assert E == pytest.approx(E_series, rel=8 * EPS + gamma(6) + e**6)
 
 
 @pytest.mark.parametrize("e", [*np.linspace(0.01, 0.99, 12).tolist(), 0.999, 0.999999])
@@ -114,7 +119,10 @@ def test_legendre_relation(e: float) -> None:
     """E K' + E' K - K K' = pi / 2 with primes at the complementary modulus."""
     K, E = elliptic_KE(e)
     Kp, Ep = elliptic_KE(math.sqrt((1 - e) * (1 + e)))
-    assert E * Kp + Ep * K - K * Kp == pytest.approx(math.pi / 2, abs=8e-16 * K * Kp)
+    # four integrals within 8 EPS each, three products and two sums (gamma(4)), of the
+    # terms' size
+    terms = E * Kp + Ep * K + K * Kp
+    assert E * Kp + Ep * K - K * Kp == pytest.approx(math.pi / 2, abs=(gamma(4) + 16 * EPS) * terms)
 
 
 @pytest.mark.parametrize("e", [-0.1, 1.0, 1.5, math.nan])
@@ -154,11 +162,25 @@ def test_hertz_exact_satisfies_defining_relation(theta_deg: float) -> None:
     kp = n / m
     e = math.sqrt((1 - kp) * (1 + kp))
     K, E = elliptic_KE(e)
-    cos_theta = ((2 - e**2) * E - 2 * (1 - e**2) * K) / (e**2 * E)
-    # The formula cancels badly near the circle (cos theta ~ 3 e^2 / 8): scale the tolerance.
-    assert cos_theta == pytest.approx(math.cos(theta), abs=1e-13 / e**2)
-    assert m**3 == pytest.approx(2 * E / (math.pi * kp**2), rel=1e-13)
-    assert n**3 == pytest.approx(2 * E * kp / math.pi, rel=1e-13)
+
+    def cos_of(e2: float) -> float:
+        k, ee = elliptic_KE(math.sqrt(e2))
+        return ((2 - e2) * ee - 2 * (1 - e2) * k) / (e2 * ee)
+
+    cos_theta = cos_of(e**2)
+    # The formula cancels badly near the circle (cos theta ~ 3 e^2 / 8): its rounding is
+    # (gamma(6) + 16 EPS) of its terms over e^2 E. And e carries m's and n's errors
+    # (hertz_rtol, relative to k' = n / m), which move e^2 by 2 k'^2 that and cos theta
+    # by d cos / d(e^2) times it.
+    terms = ((2 - e**2) * E + 2 * (1 - e**2) * K) / (e**2 * E)
+    h = 1e-6 * min(e**2, 1 - e**2)
+    slope = abs(cos_of(e**2 + h) - cos_of(e**2 - h)) / (2 * h)
+    bound = (gamma(6) + 16 * EPS) * terms + slope * 2 * kp**2 * hertz_rtol(theta)
+    assert cos_theta == pytest.approx(math.cos(theta), abs=bound)
+    # m^3, n^3 carry three times m's, n's error, and k' = n / m (twice) through E and k'
+    rel = 6 * hertz_rtol(theta) + gamma(6) + 8 * EPS
+    assert m**3 == pytest.approx(2 * E / (math.pi * kp**2), rel=rel)
+    assert n**3 == pytest.approx(2 * E * kp / math.pi, rel=rel)
 
 
 def test_hertz_circle_and_continuity() -> None:
@@ -183,7 +205,7 @@ def test_hertz_rejects_theta_outside_range(theta: float) -> None:
 
 def test_hertz_theta() -> None:
     assert hertz_theta(2.0, 0.0) == math.pi / 2
-    assert hertz_theta(2.0, 1.0) == pytest.approx(math.pi / 3, rel=1e-15)
+    assert hertz_theta(2.0, 1.0) == pytest.approx(math.pi / 3, rel=gamma(2))  # acos, pi/3
     assert hertz_theta(2.0, 2.0) == 0.0
 
 
@@ -201,7 +223,9 @@ def test_kalker_table_nodes() -> None:
     table = kalker_table()
     assert table.a_over_b.shape == (19,)
     assert np.all(np.diff(table.a_over_b) > 0)
-    assert table.a_over_b[0] == pytest.approx(0.1) and table.a_over_b[-1] == pytest.approx(10.0)
+    # 1 / 10 of a "b/a = 10" row: one rounding
+    first, last = table.a_over_b[0], table.a_over_b[-1]
+    assert first == pytest.approx(0.1, rel=gamma(1)) and last == pytest.approx(10.0, rel=gamma(1))
     np.testing.assert_allclose(table.x, np.log(table.a_over_b), rtol=0, atol=0)
     for name in ("C11", "C22", "C23", "C33"):
         assert getattr(table, name).shape == (19, 3)
@@ -215,7 +239,9 @@ def test_kalker_exact_at_nodes(row: dict[str, str], nu: float) -> None:
     values = kalker_coefficients(node_ratio(row), nu)
     suffix = NU_COLUMNS[nu]
     for value, name in zip(values, ("C11", "C22", "C23"), strict=True):
-        assert value == pytest.approx(float(row[f"{name}_{suffix}"]), rel=1e-13), name
+        # the node's value; ln(a/b) of a b/a row is within an ulp of the node's abscissa,
+        # which moves the spline by |x C' / C| < 1 ulp
+        assert value == pytest.approx(float(row[f"{name}_{suffix}"]), rel=gamma(4)), name
 
 
 def test_kalker_nu_is_quadratic_lagrange_at_nodes() -> None:
@@ -230,7 +256,10 @@ def test_kalker_nu_is_quadratic_lagrange_at_nodes() -> None:
     got = kalker_coefficients(2.5, nu)
     for value, name in zip(got, ("C11", "C22", "C23"), strict=True):
         cols = [float(row[f"{name}_{s}"]) for s in ("nu0", "nu025", "nu05")]
-        assert value == pytest.approx(sum(wi * ci for wi, ci in zip(w, cols, strict=True)))
+        # the weights' few roundings and the three-term sum, here and in the reference
+        terms = sum(abs(wi * ci) for wi, ci in zip(w, cols, strict=True))
+        expected = sum(wi * ci for wi, ci in zip(w, cols, strict=True))
+        assert value == pytest.approx(expected, rel=0, abs=2 * gamma(8) * terms)
 
 
 def difference_quotients(
@@ -290,22 +319,26 @@ def test_contact_patch_default_geometry() -> None:
     p = default_params()
     c = contact_patch(p.Q, p.r0, p.rail_head_radius, E=p.E, nu=p.nu)
     # Cone on a straight rail: K3 = (1/r0 + 1/r'_r) / 2, K4 = |1/r0 - 1/r'_r| / 2.
-    assert c["K3"] == pytest.approx(0.5 * (1 / 0.45 + 1 / 0.30), rel=1e-15)
-    assert c["K4"] == pytest.approx(0.5 * (1 / 0.30 - 1 / 0.45), rel=1e-14)
-    assert c["theta"] == pytest.approx(math.acos(0.2), rel=1e-14)
+    # The same formulas here and in the reference, each within its roundings (gamma(k)) on
+    # either side; K4 is a difference, (1/0.3 + 1/0.45) / (1/0.3 - 1/0.45) = 5 times
+    # the relative error of its terms, and theta = acos(K4 / K3) passes the ratio's
+    # error on times x / (sqrt(1 - x^2) acos x) = 0.15 at x = 0.2.
+    assert c["K3"] == pytest.approx(0.5 * (1 / 0.45 + 1 / 0.30), rel=2 * gamma(4))
+    assert c["K4"] == pytest.approx(0.5 * (1 / 0.30 - 1 / 0.45), rel=5 * 2 * gamma(4))
+    assert c["theta"] == pytest.approx(math.acos(0.2), rel=16 * gamma(4))
     k12 = 2 * (1 - p.nu**2) / (math.pi * p.E)
     c_ref = (3 * math.pi * p.Q * k12 / (4 * c["K3"])) ** (1 / 3)
-    assert c["c"] == pytest.approx(c_ref, rel=1e-15)
+    assert c["c"] == pytest.approx(c_ref, rel=2 * gamma(10))
     # Rolling curvature 1/0.45 < 1/0.30: m belongs to the rolling direction (a > b).
-    assert c["a"] == pytest.approx(c["m"] * c_ref, rel=1e-15)
-    assert c["b"] == pytest.approx(c["n"] * c_ref, rel=1e-15)
+    assert c["a"] == pytest.approx(c["m"] * c_ref, rel=2 * gamma(11))
+    assert c["b"] == pytest.approx(c["n"] * c_ref, rel=2 * gamma(11))
     assert c["a"] > c["b"]
-    assert c["G"] == pytest.approx(p.E / (2 * (1 + p.nu)), rel=1e-15)
+    assert c["G"] == pytest.approx(p.E / (2 * (1 + p.nu)), rel=2 * gamma(3))
     C = kalker_coefficients(c["a"] / c["b"], p.nu)
     ab = c["a"] * c["b"]
-    assert c["f11"] == pytest.approx(c["G"] * ab * C[0], rel=1e-15)
-    assert c["f22"] == pytest.approx(c["G"] * ab * C[1], rel=1e-15)
-    assert c["f23"] == pytest.approx(c["G"] * ab**1.5 * C[2], rel=1e-15)
+    assert c["f11"] == pytest.approx(c["G"] * ab * C[0], rel=2 * gamma(4))
+    assert c["f22"] == pytest.approx(c["G"] * ab * C[1], rel=2 * gamma(4))
+    assert c["f23"] == pytest.approx(c["G"] * ab**1.5 * C[2], rel=2 * gamma(6))
 
 
 def test_contact_patch_default_mu_matches_toml() -> None:
@@ -336,7 +369,7 @@ def test_contact_patch_shabana_is_a_few_percent_stiffer() -> None:
 def test_contact_patch_orientation_and_yaw() -> None:
     # Wheel radius below the rail head radius: rolling curvature larger, so b = m c > a.
     c = contact_patch(60e3, 0.2, 0.3)
-    assert c["b"] == pytest.approx(c["m"] * c["c"], rel=1e-15)
+    assert c["b"] == pytest.approx(c["m"] * c["c"], rel=gamma(1))
     assert c["a"] < c["b"]
     # Yaw enters through cos(2 phi): even in phi, and it rounds the ellipse toward
     # the other orientation (theta decreases as the normal planes turn).
@@ -346,10 +379,12 @@ def test_contact_patch_orientation_and_yaw() -> None:
     assert cp == cm
     assert cp["K3"] == c0["K3"]
     assert cp["K4"] > c0["K4"]
-    k4 = 0.5 * math.sqrt(
-        (1 / 0.45) ** 2 + (1 / 0.3) ** 2 - 2 * (1 / 0.45) * (1 / 0.3) * math.cos(0.1)
-    )
-    assert cp["K4"] == pytest.approx(k4, rel=1e-14)
+    a, b = 1 / 0.45, 1 / 0.3
+    k4 = 0.5 * math.sqrt(a**2 + b**2 - 2 * a * b * math.cos(0.1))
+    # the radicand cancels: its terms over its value times gamma(8) on either side, halved
+    # by the root
+    cancel = (a**2 + b**2 + 2 * a * b) / (4 * k4**2)
+    assert cp["K4"] == pytest.approx(k4, rel=gamma(8) * cancel + 2 * gamma(3))
 
 
 def test_contact_patch_rejects_invalid_arguments() -> None:
@@ -372,7 +407,8 @@ def test_wheel_radii() -> None:
     front = p.delta0 * (q[0] + p.l * q[2] / 2)
     rear = p.delta0 * (q[1] - p.l * q[3] / 2)
     expected = [p.r0 - front, p.r0 - rear, p.r0 + rear, p.r0 + front]
-    np.testing.assert_allclose(wheel_radii(p, q), expected, rtol=1e-15)
+    # r0 -+ delta0 (y + l psi / 2): five roundings on either side, |front| << r0
+    np.testing.assert_allclose(wheel_radii(p, q), expected, rtol=2 * gamma(5))
 
 
 def test_creep_coefficients_per_wheel() -> None:
@@ -402,10 +438,15 @@ def test_rhs_without_spin_equals_linear_state_matrix(V: float) -> None:
     f11, f22, _ = linearised_creep(p)
     A = linear.state_matrix(linear_params_from_contact(p), V)
     rng = np.random.default_rng(int(V))
+    # Both within gamma(MATRIX_OPS + 8) of the terms |A| |x| (entries, then 8-term
+    # products); mu = f / Q adds two roundings on the matrix side.
+    terms = state_matrix_scale(p, V, f11=f11, f22=f22)
     for _ in range(3):
         x = rng.normal(size=8) * np.array([1e-3] * 4 + [1e-2] * 4)
         got = rhs_kalker(p, V, x, creep=(f11, f22, 0.0))
-        np.testing.assert_allclose(got, A @ x, rtol=1e-10, atol=1e-12 * np.abs(A @ x).max())
+        noise = 2 * gamma(MATRIX_OPS + 10) * (terms @ np.abs(x))
+        noise[:4] = 0.0  # the velocities themselves
+        assert np.all(np.abs(got - A @ x) <= noise)
 
 
 def kalker_formula_matrix(p: types.SimpleNamespace, V: float) -> np.ndarray:
@@ -422,8 +463,11 @@ def test_state_matrix_kalker_equals_formula(V: float) -> None:
     p = default_params()
     A = state_matrix_kalker(p, V)
     expected = kalker_formula_matrix(p, V)
-    scale = np.abs(expected).max()
-    np.testing.assert_allclose(A, expected, rtol=1e-9, atol=1e-12 * scale)
+    # central differences of a linear right-hand side (exact up to rounding) against the
+    # formula: within gamma(MATRIX_OPS + 5) of the terms on either side
+    f11, f22, f23 = linearised_creep(p)
+    noise = 2 * gamma(MATRIX_OPS + 5) * state_matrix_scale(p, V, f11=f11, f22=f22, f23=f23)
+    assert np.all(np.abs(A - expected) <= noise)
     # The spin terms are there and matter.
     assert abs(A[4, 6] - linear.state_matrix(linear_params_from_contact(p), V)[4, 6]) > 1e-3
 
@@ -433,12 +477,24 @@ def test_state_matrix_kalker_is_jacobian_of_nonlinear_rhs() -> None:
     p = default_params()
     V = 60.0
     A = state_matrix_kalker(p, V)
-    J = np.empty((8, 8))
-    for j in range(8):
-        e = np.zeros(8)
-        e[j] = 1e-6
-        J[:, j] = (rhs_kalker(p, V, e) - rhs_kalker(p, V, -e)) / 2e-6
-    np.testing.assert_allclose(J, A, rtol=1e-6, atol=1e-9 * np.abs(A).max())
+
+    def jacobian(h: float) -> np.ndarray:
+        J = np.empty((8, 8))
+        for j in range(8):
+            e = np.zeros(8)
+            e[j] = h
+            J[:, j] = (rhs_kalker(p, V, e) - rhs_kalker(p, V, -e)) / (2 * h)
+        return J
+
+    J, J2 = jacobian(1e-6), jacobian(2e-6)
+    # Truncation (the creep coefficients depend on the state: O(h^2)), estimated from the
+    # steps h and 2 h (Richardson: |J(2h) - J(h)| / 3, twice that for the estimate's own
+    # error); rounding: the differences of the right-hand side over 2 h, within
+    # gamma(MATRIX_OPS + 8) of the terms of each entry.
+    f11, f22, f23 = linearised_creep(p)
+    terms = state_matrix_scale(p, V, f11=f11, f22=f22, f23=f23)
+    noise = 2 * np.abs(J2 - J) / 3 + 2 * gamma(MATRIX_OPS + 8) * terms
+    assert np.all(np.abs(J - A) <= noise)
 
 
 X0 = np.array([1e-3, 0, 0, 0, 0, 0, 0, 0], dtype=float)
@@ -452,7 +508,7 @@ def run_55() -> tuple[np.ndarray, np.ndarray]:
 def test_rk4_decays_at_55(run_55: tuple[np.ndarray, np.ndarray]) -> None:
     t, y = run_55
     assert t.shape == (10001,) and y.shape == (10001, 8)
-    assert t[-1] == pytest.approx(10.0, rel=1e-12)
+    assert t[-1] == pytest.approx(10.0, rel=gamma(2))  # k dt
     np.testing.assert_array_equal(y[0], X0)
     last_second = np.abs(y[t >= 9.0, :4]).max(axis=0)
     assert last_second[0] < 1e-2 * X0[0]
