@@ -212,3 +212,74 @@ def contact_rtol(theta: float, hertz: str = "exact") -> float:
     these."""
     geometry = hertz_rtol(theta, hertz) + EPS / (theta * np.sin(theta)) + gamma(16)
     return 3.0 * geometry + 2.0 * gamma(40)
+
+
+def squarings(A: np.ndarray) -> int:
+    """The number s of squarings of a [13/13] Pade scaling-and-squaring exponential of A
+    (``||A 2^-s||_1 <= theta_13 = 5.37``: the reference's expm and nalgebra's, Higham
+    2005)."""
+    from bogie_rs.reference.linear import _THETA_13
+
+    norm = float(np.linalg.norm(A, 1))
+    return max(0, int(np.ceil(np.log2(norm / _THETA_13)))) if norm > 0.0 else 0
+
+
+def expm_rtol(A: np.ndarray) -> float:
+    """Rounding bound on a scaling-and-squaring exp(A), relative to the norm of the
+    result. The [13/13] Pade approximant ``R_0`` of ``A 2^-s`` (13 matrix powers summed and
+    one n x n solve) rounds within ``d_0 = (13 + n) EPS`` of its size. Squaring
+    ``R_k + E_k`` gives ``R_k^2 + R_k E_k + E_k R_k + gamma(n) |R_k|^2``, so relative to
+    ``R_{k+1} = R_k^2``: ``d_{k+1} = (2 d_k + gamma(n)) ||R_k||^2 / ||R_{k+1}||`` (1-norm;
+    the ratio is 1 for a normal A and larger for a non-normal one, whose intermediate
+    powers are larger than their squares). The ``R_k`` are taken as the reference's
+    exponentials of ``A 2^(k-s)``."""
+    from bogie_rs.reference.linear import expm
+
+    n, s = len(A), squarings(A)
+    d = (13 + n) * EPS
+    norm = float(np.linalg.norm(expm(A / 2.0**s), 1))
+    for k in range(s):
+        nxt = float(np.linalg.norm(expm(A / 2.0 ** (s - k - 1)), 1))
+        d = (2 * d + gamma(n)) * norm**2 / nxt
+        norm = nxt
+    return d
+
+
+def propagated_expm_rtol(A: np.ndarray, dt: float, steps: int, x0: np.ndarray) -> float:
+    """Rounding bound on ``x_k = E^k x0``, ``E = expm(A dt)`` (the core's analytic
+    solution), against ``expm(A k dt) x0`` (the reference's), relative to the response's
+    largest entry (infinity norms). Each product ``E x_j`` adds a local error of
+    ``(expm_rtol(A dt) ||E|| + gamma(n) || |E| ||) ||x_j||``, which the later products
+    carry along by ``||E^(k-1-j)||``; the reference's ``expm(A t_k)`` is within
+    ``expm_rtol(A t_k) ||expm(A t_k)||``, at most its value at the end times the largest
+    ``||E^k||`` (the bound grows with t)."""
+    from bogie_rs.reference.linear import expm
+
+    E = expm(A * dt)
+    powers = np.empty(steps + 1)
+    states = np.empty(steps + 1)
+    P, x = np.eye(len(A)), np.asarray(x0, dtype=np.float64)
+    for k in range(steps + 1):
+        powers[k] = np.linalg.norm(P, np.inf)
+        states[k] = np.abs(x).max()
+        P, x = E @ P, E @ x
+    local = expm_rtol(A * dt) * np.linalg.norm(E, np.inf) + gamma(len(A)) * np.linalg.norm(
+        np.abs(E), np.inf
+    )
+    carried = np.convolve(powers[:steps], local * states[:steps])[:steps]
+    core = float(carried.max()) if steps else 0.0
+    reference = expm_rtol(A * dt * steps) * float(powers.max()) * float(states[0])
+    return (core + reference) / float(states.max())
+
+
+#: Roundings of one RK4 step relative to the state: four stages, each a right-hand side
+#: (a MATRIX_OPS entry times an 8-term row) at a state offset by a stage, and the update's
+#: six-term sum.
+RK4_OPS = 4 * (MATRIX_OPS + 8 + 2) + 6
+
+
+def rk4_bound(steps: int) -> float:
+    """Rounding bound on two RK4 runs of the same equations, relative to the amplitude:
+    gamma(RK4_OPS) per step, carried along by the response (which the amplitude
+    normalisation follows), over ``steps`` steps."""
+    return steps * gamma(RK4_OPS)

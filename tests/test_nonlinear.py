@@ -34,6 +34,7 @@ from rounding import (
     crossing,
     eigenvalue_bounds,
     gamma,
+    rk4_bound,
     state_matrix_scale,
     term_scales,
 )
@@ -46,17 +47,6 @@ from bogie_rs.reference.contact import contact_patch as ref_contact_patch
 
 RANDOM_SETS: list[BogieParams] = random_param_sets(seed=2718, n=50)
 HERTZ = ("exact", "shabana")
-#: Roundings of one RK4 step relative to the state: four stages, each a right-hand side
-#: (a MATRIX_OPS entry times an 8-term row) at a state offset by a stage, and the update's
-#: six-term sum.
-RK4_OPS = 4 * (MATRIX_OPS + 8 + 2) + 6
-
-
-def rk4_bound(steps: int) -> float:
-    """Rounding bound on two RK4 runs of the same equations relative to the amplitude:
-    gamma(RK4_OPS) per step, carried along by the response (which the amplitude
-    normalisation follows), over ``steps`` steps."""
-    return steps * gamma(RK4_OPS)
 
 
 def kalker_matrix(p: BogieParams, hertz: str = "exact"):  # type: ignore[no-untyped-def]

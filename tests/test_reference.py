@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from param_sets import WINDOW_SET
-from rounding import EPS, boundary_rtol, eigen_conditions, gamma
+from rounding import EPS, boundary_rtol, eigen_conditions, expm_rtol, gamma
 
 from bogie_rs.reference import (
     creepages,
@@ -24,7 +24,6 @@ from bogie_rs.reference import (
     damping_matrices,
     eigenvalues,
     expm,
-    linear,
     mass_matrix,
     max_real_part,
     residual,
@@ -278,21 +277,6 @@ def test_eigenvalues_sorted_and_complete() -> None:
 # ---------------------------------------------------------------------------
 # Matrix exponential and time integration
 # ---------------------------------------------------------------------------
-
-
-def squarings(A: np.ndarray) -> int:
-    """The number s of squarings expm() applies to A (``||A 2^-s||_1 <= theta_13``)."""
-    norm = float(np.linalg.norm(A, 1))
-    return max(0, math.ceil(math.log2(norm / linear._THETA_13))) if norm > 0.0 else 0
-
-
-def expm_rtol(A: np.ndarray) -> float:
-    """Rounding bound on expm(A), relative to the norm of the result: the [13/13] Pade
-    approximant of ``A 2^-s`` (13 matrix powers summed and one n x n solve) rounds within
-    ``(13 + n) EPS`` of its size, and each of the s squarings ``R <- R R`` doubles the
-    relative error it inherits (``(R + E)^2 = R^2 + R E + E R + ...``) and adds
-    ``gamma(n)``: ``(13 + n) 2^s EPS`` in all."""
-    return (linear._PADE_DEGREE + len(A)) * 2 ** squarings(A) * EPS
 
 
 @pytest.mark.parametrize("w", [0.0, 1e-3, 1.0, 7.5, 100.0, 1e4])

@@ -9,6 +9,7 @@ import tracemalloc
 import numpy as np
 import pytest
 from conftest import random_param_sets
+from rounding import EPS, eigen_conditions, gamma, propagated_expm_rtol, rk4_bound
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -24,22 +25,30 @@ def relative_error(actual: np.ndarray, expected: np.ndarray) -> float:
     return float(np.abs(actual - expected).max() / np.abs(expected).max())
 
 
-def expm_tolerance(p: BogieParams, V: float, t_end: float) -> float:
-    """Relative accuracy to expect of the reference's ``expm(A t)`` (scaling and squaring):
-    its rounding error grows with ``||A t||``, so strongly unstable or stiff cases carry a
-    proportionally larger tolerance (never looser than 1e-14 ||A t||_1)."""
-    return max(1e-10, 1e-14 * float(np.linalg.norm(ref.state_matrix(p, V), 1)) * t_end)
+def expm_tolerance(p: BogieParams, V: float, t: np.ndarray, x0: np.ndarray) -> float:
+    """Rounding bound on the core's analytic solution, ``expm(A dt)^k x0``, against the
+    reference's ``expm(A t_k) x0``, relative to the response's largest entry
+    (tests/rounding.py, propagated_expm_rtol: both grow with ``||A t||`` and with how far
+    A is from normal)."""
+    dt = float(t[1] - t[0])
+    return propagated_expm_rtol(ref.state_matrix(p, V), dt, len(t) - 1, x0)
 
 
 def eigen_solution(
     p: BogieParams, V: float, t: np.ndarray, x0: np.ndarray
 ) -> tuple[np.ndarray, float]:
     """A third solution, ``W exp(Lambda t) W^-1 x0`` from NumPy's eigendecomposition of the
-    reference state matrix, and a tolerance scaled by the condition number of W."""
-    lam, W = np.linalg.eig(ref.state_matrix(p, V))
+    reference state matrix, and its rounding bound against the core's: LAPACK's eigenpairs
+    are exact for A + E, ``||E|| <= n^2 EPS ||B||`` (balanced B), which moves each
+    ``e^(lambda t)`` by ``t kappa ||E||`` relative; the solve with W and the product round
+    within ``n kappa_1(W) EPS`` each; and the core's own bound (expm_tolerance)."""
+    A = ref.state_matrix(p, V)
+    lam, W = np.linalg.eig(A)
     c = np.linalg.solve(W, x0)
     y = np.array([(W @ (np.exp(lam * tk) * c)).real for tk in t])
-    return y, 1e-13 * float(np.linalg.cond(W))
+    _, kappa, norm_b = eigen_conditions(A)
+    exponent = 8**2 * EPS * norm_b * float(kappa.max()) * float(t[-1])
+    return y, 2 * 8 * float(np.linalg.cond(W, 1)) * EPS + exponent + expm_tolerance(p, V, t, x0)
 
 
 # ---------------------------------------------------------------------------------------
@@ -53,16 +62,16 @@ def test_rk4_equals_reference_rk4(default_params: BogieParams, V: float) -> None
     t_ref, y_ref = ref.simulate_rk4(default_params, V, 2.0, 1e-3, X0)
     np.testing.assert_array_equal(sim.t, t_ref)
     assert sim.y.shape == (2001, 8) and sim.y.dtype == np.float64
-    assert relative_error(sim.y, y_ref) < 1e-12
+    assert relative_error(sim.y, y_ref) <= rk4_bound(2000)
 
 
 @pytest.mark.parametrize("V", [55.0, 65.0])
 def test_analytic_equals_reference_expm(default_params: BogieParams, V: float) -> None:
     sim = br.simulate(default_params, V, 2.0, 1e-3, x0=X0, method="analytic")
     y_ref = ref.simulate_analytic(default_params, V, sim.t, X0)
-    assert relative_error(sim.y, y_ref) < expm_tolerance(default_params, V, 2.0)
+    assert relative_error(sim.y, y_ref) <= expm_tolerance(default_params, V, sim.t, X0)
     y_eig, tol = eigen_solution(default_params, V, sim.t, X0)
-    assert relative_error(sim.y, y_eig) < tol
+    assert relative_error(sim.y, y_eig) <= tol
     np.testing.assert_array_equal(sim.y[0], X0)
 
 
@@ -78,12 +87,12 @@ def test_random_sets_against_reference(index: int) -> None:
     sim = br.simulate(p, V, t_end, dt, x0=x0, method="rk4")
     t_ref, y_ref = ref.simulate_rk4(p, V, t_end, dt, x0)
     np.testing.assert_array_equal(sim.t, t_ref)
-    assert relative_error(sim.y, y_ref) < 1e-12
+    assert relative_error(sim.y, y_ref) <= rk4_bound(len(sim.t) - 1)
     exact = br.simulate(p, V, 0.5, 0.01, x0=x0, method="analytic")
     y_ref = ref.simulate_analytic(p, V, exact.t, x0)
-    assert relative_error(exact.y, y_ref) < expm_tolerance(p, V, 0.5)
+    assert relative_error(exact.y, y_ref) <= expm_tolerance(p, V, exact.t, x0)
     y_eig, tol = eigen_solution(p, V, exact.t, x0)
-    assert relative_error(exact.y, y_eig) < tol
+    assert relative_error(exact.y, y_eig) <= tol
 
 
 @pytest.mark.parametrize("V", [55.0, 65.0])
@@ -93,8 +102,10 @@ def test_rk4_converges_to_analytic_at_fourth_order(default_params: BogieParams, 
     for dt in (2e-3, 1e-3, 5e-4):
         rk4 = br.simulate(default_params, V, 0.4, dt, x0=X0, method="rk4")
         exact = br.simulate(default_params, V, 0.4, dt, x0=X0, method="analytic")
-        assert rk4.t[-1] == pytest.approx(0.4, rel=1e-12)
-        assert relative_error(exact.y[-1], exact_ref) < 1e-10
+        assert rk4.t[-1] == pytest.approx(0.4, rel=gamma(2))  # k dt
+        # the bound is relative to the whole response's largest entry
+        bound = expm_tolerance(default_params, V, exact.t, X0) * np.abs(exact.y).max()
+        assert relative_error(exact.y[-1], exact_ref) <= bound / np.abs(exact_ref).max()
         errors.append(relative_error(rk4.y[-1], exact.y[-1]))
     ratios = [errors[0] / errors[1], errors[1] / errors[2]]
     assert errors[-1] < 1e-6, errors
@@ -131,7 +142,7 @@ def test_time_grid(default_params: BogieParams, t_end: float, dt: float, n: int)
 def test_ten_seconds_at_a_tenth_of_a_millisecond(default_params: BogieParams) -> None:
     sim = br.simulate(default_params, 55.0, 10.0, 1e-4)
     assert len(sim) == 100001
-    assert sim.t[-1] == pytest.approx(10.0, rel=1e-15)
+    assert sim.t[-1] == pytest.approx(10.0, rel=gamma(2))  # k dt: dt's rounding and one more
     assert sim.method == "rk4"
 
 
@@ -172,7 +183,13 @@ def test_simulation_fields(default_params: BogieParams) -> None:
     # velocities are the derivatives of the displacements
     fine = br.simulate(default_params, 55.0, 0.2, 1e-5, x0=X0, method="analytic")
     dy = np.gradient(fine["y_f"], fine.t)
-    np.testing.assert_allclose(dy[1:-1], fine["dy_f"][1:-1], atol=1e-6 * np.abs(fine["dy_f"]).max())
+    # central differences: truncation dt^2 / 6 times the third derivative ((A^3 eta)_0,
+    # bounded over the run), rounding EPS |y_f| / dt on each of the two values
+    dt = 1e-5
+    A = br.state_matrix(default_params, 55.0)
+    third = np.abs(np.linalg.matrix_power(A, 3) @ fine.y.T)[0].max()
+    atol = dt**2 / 6 * third + 2 * EPS * np.abs(fine["y_f"]).max() / dt
+    np.testing.assert_allclose(dy[1:-1], fine["dy_f"][1:-1], rtol=0, atol=atol)
 
 
 def test_55_decays_and_65_grows(default_params: BogieParams) -> None:
