@@ -4,16 +4,16 @@ The reference is independent of the method under test: central differences of
 ``critical_speed`` (the exact Hopf-pencil critical speed, no eigenvectors involved) and of
 the frequency of the eigenvalue of ``A(V_cr)`` nearest the imaginary axis.
 
-Step and tolerance. V_cr is polished to rounding, but its value carries a noise of about
-1e-11 relative (rounding of Re lambda divided by d Re lambda / dV). A plain central
-difference with relative step h has truncation error ~h^2 and noise ~1e-11 / h: measured
-worst disagreements on these sets are ~1e-5 relative at h = 1e-5, ~2e-6 at h = 1e-4 and
-~2e-4 at h = 1e-3 (truncation). Richardson's extrapolation of the steps h and 2h,
-``(4 D(h) - D(2h)) / 3``, removes the h^2 term: at h = 1e-3 the truncation is ~h^4 = 1e-12
-and the noise ~1e-8, and the measured worst disagreements are 6e-8 (V_cr) and 4e-7 (f)
-relative (python docs/sensitivity_check.py). The test demands 1e-5 relative (the required
-bound) wherever the elasticity is not negligible (``|p / V_cr dV_cr/dp| >= 1e-3``) and
-1e-7 in elasticity units elsewhere.
+Step and tolerance. V_cr is polished to rounding, but its value carries a noise ``nu``:
+its rounding bound (tests/rounding.py, boundary_rtol: the bound on the crossing
+eigenvalue's real part over its speed derivative), and the frequency the eigenvalue's
+bound plus ``|d Im lambda / dV| nu``, over 2 pi. A central difference with step h has
+truncation error ~h^2 and noise ``nu / h``; Richardson's extrapolation of the steps h and
+2h, ``R(h) = (4 D(h) - D(2h)) / 3``, removes the h^2 term, leaving ~h^4 and a noise of at
+most ``(4/3 + 1/6) nu / h = 1.5 nu / h``. The remaining truncation is estimated from
+``R(2h)``: ``R(h) - R(2h) = -15 c h^4`` (twice that estimate is allowed, for its own
+error). The derivative must agree within that; and, wherever the elasticity is not
+negligible (``|p / V_cr dV_cr/dp| >= 1e-3``), within the required 1e-5 relative.
 """
 
 from __future__ import annotations
@@ -25,18 +25,48 @@ import pickle
 import numpy as np
 import pytest
 from conftest import random_param_sets
+from rounding import EPS, boundary_rtol, crossing, gamma
+from scipy.linalg import matrix_balance
 
 import bogie_rs as br
+from bogie_rs import reference as ref
+from bogie_rs.reference import nonlinear as ref_nonlinear
 
 LAWS = [("simplified", "exact"), ("kalker", "exact"), ("kalker", "shabana")]
 STEP = 1e-3
 """Relative finite-difference step (with Richardson's extrapolation, see above)."""
 REL_TOL = 1e-5
-"""Relative agreement demanded where the derivative is not negligible."""
+"""The required relative agreement where the derivative is not negligible (a
+specification, met well within by the rounding bound of the module docstring)."""
 NEGLIGIBLE = 1e-3
-"""Elasticities (of V_cr, or of f for the frequency) below this count as negligible ..."""
-ABS_TOL = 1e-7
-"""... and must then agree to this, in elasticity units."""
+"""Elasticities (of V_cr, or of f for the frequency) below this count as negligible."""
+
+
+def _noise(p: br.BogieParams, contact: str, hertz: str) -> tuple[float, float]:
+    """The rounding bounds (nu_V in m/s, nu_f in Hz) on V_cr and on f at V_cr."""
+    v = br.critical_speed(p, contact=contact, hertz=hertz)
+
+    def matrix(u: float) -> np.ndarray:
+        if contact == "kalker":
+            return ref_nonlinear.state_matrix_kalker(p, u, hertz)
+        return ref.state_matrix(p, u)
+
+    nu_v = boundary_rtol(matrix, v) * v
+    lam, bound, _ = crossing(matrix, v)
+    h = 1e-6 * v
+    near = [np.linalg.eigvals(matrix(u)) for u in (v - h, v + h)]
+    moved = [z[np.argmin(np.abs(z - lam))] for z in near]
+    d_imag = abs((moved[1] - moved[0]).imag) / (2 * h)
+    return nu_v, (bound + d_imag * nu_v) / (2 * math.pi)
+
+
+def _elasticity_rtol(p: br.BogieParams, contact: str = "simplified") -> tuple[float, float]:
+    """Relative rounding bounds on an exact elasticity of V_cr and of f: the derivative
+    of the Hopf point divides by the same crossing slope as V_cr itself, so it carries
+    V_cr's relative bound (and f's), plus the few roundings of x / V_cr dV_cr/dp."""
+    nu_v, nu_f = _noise(p, contact, "exact")
+    v, f = br.critical_speed(p, contact=contact), br.sensitivities(p, contact=contact)
+    return nu_v / v + gamma(4), nu_f / f.hunting_frequency + gamma(4)
 
 
 def _critical_point(p: br.BogieParams, contact: str, hertz: str) -> tuple[float, float]:
@@ -49,8 +79,12 @@ def _critical_point(p: br.BogieParams, contact: str, hertz: str) -> tuple[float,
     return v, float(z.imag) / (2.0 * math.pi)
 
 
-def _richardson(p: br.BogieParams, name: str, contact: str, hertz: str) -> np.ndarray:
-    """(dV_cr/dp, df/dp) by central differences at relative steps h and 2h, extrapolated."""
+def _richardson(
+    p: br.BogieParams, name: str, contact: str, hertz: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """(dV_cr/dp, df/dp) by central differences at relative steps h and 2h, extrapolated;
+    and twice the estimate of the extrapolation's truncation error, from the steps 2h and
+    4h (module docstring)."""
     x = getattr(p, name)
 
     def central(step: float) -> np.ndarray:
@@ -58,7 +92,9 @@ def _richardson(p: br.BogieParams, name: str, contact: str, hertz: str) -> np.nd
         minus = _critical_point(p.replace(**{name: x - step}), contact, hertz)
         return (np.array(plus) - np.array(minus)) / (2.0 * step)
 
-    return (4.0 * central(STEP * x) - central(2.0 * STEP * x)) / 3.0
+    d1, d2, d4 = (central(k * STEP * x) for k in (1.0, 2.0, 4.0))
+    r1, r2 = (4.0 * d1 - d2) / 3.0, (4.0 * d2 - d4) / 3.0
+    return r1, 2.0 * np.abs(r1 - r2) / 15.0
 
 
 def _worst_disagreement(sets: list[br.BogieParams], contact: str, hertz: str) -> dict[str, float]:
@@ -70,22 +106,24 @@ def _worst_disagreement(sets: list[br.BogieParams], contact: str, hertz: str) ->
             continue
         worst["sets"] += 1
         vcr, f = s.critical_speed, s.hunting_frequency
+        noise = _noise(p, contact, hertz)
         for name in s:
             x = getattr(p, name)
-            dv, df = _richardson(p, name, contact, hertz)
-            for key, exact, fd, scale in (
-                ("speed", s[name], dv, vcr),
-                ("frequency", s.frequency[name], df, f),
+            (dv, df), truncation = _richardson(p, name, contact, hertz)
+            for key, exact, fd, scale, nu, trunc in (
+                ("speed", s[name], dv, vcr, noise[0], truncation[0]),
+                ("frequency", s.frequency[name], df, f, noise[1], truncation[1]),
             ):
+                # rounding noise over the step, truncation, and the exact value's own
+                # rounding (the same conditioning as V_cr: nu / V_cr relative)
+                bound = 1.5 * nu / (STEP * x) + trunc + abs(exact) * nu / scale if x else 0.0
+                assert abs(fd - exact) <= bound, (key, name, exact, fd, bound, p)
                 elasticity = abs(x * exact / scale)
                 if elasticity >= NEGLIGIBLE:
                     err = abs(fd / exact - 1.0)
                     worst["significant"] += 1
                     assert err <= REL_TOL, (key, name, exact, fd, p)
-                else:
-                    err = abs(x * (fd - exact) / scale)
-                    assert err <= ABS_TOL, (key, name, exact, fd, p)
-                worst[key] = max(worst[key], err if elasticity >= NEGLIGIBLE else 0.0)
+                    worst[key] = max(worst[key], err)
     return worst
 
 
@@ -127,13 +165,15 @@ def test_invariances_of_the_model() -> None:
     # the load (hence the creep forces mu Q) by one factor leaves A(V) unchanged: the
     # elasticities of those parameters sum to 0, for V_cr and for the frequency.
     s = br.sensitivities(br.BogieParams())
-    assert s.elasticity["delta0"] == pytest.approx(-s.elasticity["r0"], rel=1e-12)
+    rel_v, rel_f = _elasticity_rtol(br.BogieParams())
+    assert s.elasticity["delta0"] == pytest.approx(-s.elasticity["r0"], rel=2 * rel_v)
     scaled = ["m_f", "m_r", "I_f", "I_r", "k_x", "k_y", "c_x", "c_y", "k_s", "c_s", "K_b", "Q"]
     total = sum(s.elasticity[n] for n in scaled)
-    assert abs(total) <= 1e-12 * max(abs(s.elasticity[n]) for n in scaled)
+    # each term within its bound, the 12-term sum within gamma(12) of the terms
+    assert abs(total) <= (rel_v + gamma(12)) * sum(abs(s.elasticity[n]) for n in scaled)
     p = br.BogieParams()
-    f_total = sum(getattr(p, n) * s.frequency[n] for n in scaled)
-    assert abs(f_total) <= 1e-12 * s.hunting_frequency
+    terms = [getattr(p, n) * s.frequency[n] for n in scaled]
+    assert abs(sum(terms)) <= (rel_f + gamma(13)) * sum(abs(t) for t in terms)
     # s_a enters only through 2 k_x s_a^2 and 2 c_x s_a^2 (eqs 9-10): e(s_a) = 2 (e(k_x) +
     # e(c_x)), for either contact law and at any set.
     for q in [p, *random_param_sets(5, 4)]:
@@ -142,7 +182,9 @@ def test_invariances_of_the_model() -> None:
                 e = br.sensitivities(q, contact=contact).elasticity
             except br.SensitivityError:
                 continue
-            assert e["s_a"] == pytest.approx(2 * (e["k_x"] + e["c_x"]), rel=1e-10, abs=1e-14)
+            rel = _elasticity_rtol(q, contact)[0] + gamma(3)
+            terms = abs(e["s_a"]) + 2 * abs(e["k_x"]) + 2 * abs(e["c_x"])
+            assert abs(e["s_a"] - 2 * (e["k_x"] + e["c_x"])) <= rel * terms
 
 
 def test_parameters_outside_the_contact_law_have_zero_derivatives() -> None:
@@ -165,8 +207,10 @@ def test_mapping_interface_and_table() -> None:
     assert s.critical_speed == br.critical_speed(p)
     mode = br.critical_mode(p)
     assert mode is not None
-    assert s.hunting_frequency == pytest.approx(mode.frequency, rel=1e-9)
-    assert s.elasticity["k_x"] == pytest.approx(p.k_x / s.critical_speed * s["k_x"], rel=1e-15)
+    # two paths to f at V_cr, each within its bound; the elasticity is its definition
+    assert s.hunting_frequency == pytest.approx(mode.frequency, rel=2 * _elasticity_rtol(p)[1])
+    e_kx = p.k_x / s.critical_speed * s["k_x"]
+    assert s.elasticity["k_x"] == pytest.approx(e_kx, rel=2 * gamma(3))
     with pytest.raises(TypeError):
         s["k_x"] = 1.0  # type: ignore[index]
     with pytest.raises(TypeError):
@@ -201,7 +245,8 @@ def test_kalker_and_simplified_differ_where_the_contact_enters() -> None:
     assert k.critical_speed == br.critical_speed(p, contact="kalker")
     # r0 enters Kalker's law also through the contact ellipse, so the delta0 / r0 symmetry
     # of the simplified law is broken there.
-    assert s.elasticity["r0"] == pytest.approx(-s.elasticity["delta0"], rel=1e-12)
+    rel_v = _elasticity_rtol(p)[0]
+    assert s.elasticity["r0"] == pytest.approx(-s.elasticity["delta0"], rel=2 * rel_v)
     assert abs(k.elasticity["r0"] + k.elasticity["delta0"]) > 1e-3
 
 
@@ -268,11 +313,14 @@ def test_two_modes_crossing_together_are_refused() -> None:
     m_f = _double_crossing_mass()
     p = br.BogieParams().replace(m_f=m_f)
     hi, lo = _mode_speeds(m_f)
-    assert abs(hi - lo) < 1e-6 * hi  # constructed: the two crossings coincide
+    # constructed: the two crossings coincide, to the noise of the two bisected speeds
+    # (each within the crossing's rounding bound)
+    tol = boundary_rtol(lambda v: ref.state_matrix(p, v), hi)
+    assert abs(hi - lo) <= 2 * tol * hi
     with pytest.raises(br.SensitivityError, match=r"two modes cross together at V_cr") as info:
         br.sensitivities(p)
     assert info.value.reason == "simultaneous_crossing"
-    assert info.value.speed == pytest.approx(hi, rel=1e-6)
+    assert info.value.speed == pytest.approx(hi, rel=2 * tol)
     # ... and rightly: V_cr has a kink there, its one-sided slopes in m_f differ.
     h = 1e-4 * m_f
     vcr = br.critical_speed(p)
@@ -335,6 +383,24 @@ def test_cli_json_and_options(capsys: pytest.CaptureFixture[str]) -> None:
 # ------------------------------------------------------------------ critical mode
 
 
+def _phase_bound(A: np.ndarray, i: int, entries: tuple[int, int]) -> float:
+    """First-order bound (degrees) on the phase of ``x[b] / x[a]`` of eigenvector i as two
+    backward-stable solvers compute it: in the balanced matrix each gets the eigenvector
+    of ``B + E``, ``||E|| <= n^2 EPS ||B||``, which moves it by
+    ``sum_j |y_j E x_i| / |lambda_i - lambda_j|`` (unit right vectors x_j, left rows y_j
+    of W^-1); an entry's phase moves by at most its move over its modulus."""
+    B, _ = matrix_balance(A, permute=False, separate=True)  # positive scales: same phases
+    lam, W = np.linalg.eig(B)
+    W = W / np.linalg.norm(W, axis=0)
+    Y = np.linalg.inv(W)
+    j = int(np.argmin(np.abs(lam - np.linalg.eigvals(A)[i])))
+    norm_e = 2 * len(A) ** 2 * EPS * np.linalg.norm(B, 2)
+    others = [k for k in range(len(lam)) if k != j]
+    move = norm_e * sum(np.linalg.norm(Y[k]) / abs(lam[j] - lam[k]) for k in others)
+    a, b = entries
+    return math.degrees(move / abs(W[a, j]) + move / abs(W[b, j]))
+
+
 def test_critical_mode_phase_against_numpy_eigenvectors() -> None:
     # The phase statement of which wheelset moves first, checked against
     # an eigenvector from numpy.linalg.eig of A(V_cr) (not the core's inverse iteration).
@@ -344,9 +410,10 @@ def test_critical_mode_phase_against_numpy_eigenvectors() -> None:
             continue
         a = br.state_matrix(p, mode.speed)
         lam, vecs = np.linalg.eig(a)
-        x = vecs[:, np.argmin(np.abs(lam - mode.eigenvalue))]
+        i = int(np.argmin(np.abs(lam - mode.eigenvalue)))
+        x = vecs[:, i]
         lag = -math.degrees(np.angle(x[1] / x[0]))
-        assert mode.rear_lag_deg == pytest.approx(lag, abs=1e-6)
+        assert mode.rear_lag_deg == pytest.approx(lag, abs=_phase_bound(a, i, (0, 1)))
         text = mode.describe_phase()
         first = "front" if lag >= 0 else "rear"
         assert text.startswith(f"the {first} wheelset moves first")
