@@ -283,3 +283,19 @@ def rk4_bound(steps: int) -> float:
     gamma(RK4_OPS) per step, carried along by the response (which the amplitude
     normalisation follows), over ``steps`` steps."""
     return steps * gamma(RK4_OPS)
+
+
+def frequency_rtol(state_matrix: Callable[[float], np.ndarray], V: float) -> float:
+    """Relative rounding bound on the frequency (Im lambda) of the crossing eigenvalue at
+    a stability boundary V, computed at the boundary as found: the two solvers' bound on
+    the eigenvalue, plus its speed derivative times the boundary's own bound
+    (:func:`boundary_rtol`)."""
+    lam, bound, _ = crossing(state_matrix, V)
+    nu = boundary_rtol(state_matrix, V) * V
+    h = 1e-6 * V
+    moved = []
+    for u in (V - h, V + h):
+        z = np.linalg.eigvals(np.asarray(state_matrix(u), dtype=np.float64))
+        moved.append(z[np.argmin(np.abs(z - lam))])
+    d_imag = abs((moved[1] - moved[0]).imag) / (2 * h)
+    return (bound + d_imag * nu) / abs(lam.imag)

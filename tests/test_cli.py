@@ -45,10 +45,11 @@ def test_critical_speed_json_matches_the_api(capsys: pytest.CaptureFixture[str])
     data = json.loads(out)
     p = br.BogieParams().replace(k_x=2e6)
     assert data["critical_speed_m_s"] == br.critical_speed(p)
-    assert data["critical_speed_km_h"] == pytest.approx(3.6 * data["critical_speed_m_s"])
+    # JSON round-trips floats exactly: 3.6 V is one rounding, f the API's value
+    assert data["critical_speed_km_h"] == 3.6 * data["critical_speed_m_s"]
     mode = br.critical_mode(p)
     assert mode is not None
-    assert data["hunting_frequency_hz"] == pytest.approx(mode.frequency)
+    assert data["hunting_frequency_hz"] == mode.frequency
     assert data["leading_wheelset"] == mode.lead
     assert data["params"]["k_x"] == 2e6
     assert [tuple(iv) for iv in data["unstable_intervals_m_s"]] == br.stability_intervals(p)
@@ -68,12 +69,13 @@ def test_eigen_table_covers_every_speed(capsys: pytest.CaptureFixture[str]) -> N
     assert code == 0
     rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
     speeds = sorted({float(r[0]) for r in rows})
-    assert speeds == pytest.approx([55.0 + k for k in range(11)])
+    assert speeds == [55.0 + k for k in range(11)]  # integers, printed exactly
     # the km/h column: 3.6 V printed with 2 decimals (half a unit of the last digit)
     assert all(abs(float(r[1]) - 3.6 * float(r[0])) <= 0.005 for r in rows)
     lam = br.eigenvalues(br.BogieParams(), 60.0)
     first_at_60 = next(r for r in rows if float(r[0]) == 60.0)
-    assert float(first_at_60[2]) == pytest.approx(lam[0].real, abs=1e-5)
+    # printed with 5 decimals: half a unit of the last digit
+    assert float(first_at_60[2]) == pytest.approx(lam[0].real, abs=5e-6)
     assert any("unstable" in line for line in out.splitlines() if line.strip().startswith("65"))
 
 
@@ -84,7 +86,7 @@ def test_eigen_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert [row["speed_m_s"] for row in data["speeds"]] == [50.0, 60.0]
     ev = data["speeds"][1]["eigenvalues"]
     lam = br.eigenvalues(br.BogieParams(), 60.0)
-    assert [e["real_1_s"] for e in ev] == pytest.approx(lam.real.tolist())
+    assert [e["real_1_s"] for e in ev] == lam.real.tolist()  # JSON round-trips exactly
     assert all(math.isfinite(e["frequency_hz"]) for e in ev)
 
 
@@ -157,7 +159,7 @@ def test_kalker_contact_option(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "eigen", "--speeds", "60", "--contact", "kalker", "--json")
     lam = br.eigenvalues(p, 60.0, contact="kalker")
     ev = json.loads(out)["speeds"][0]["eigenvalues"]
-    assert [e["real_1_s"] for e in ev] == pytest.approx(lam.real.tolist())
+    assert [e["real_1_s"] for e in ev] == lam.real.tolist()  # JSON round-trips exactly
 
 
 def test_map_command_writes_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

@@ -11,17 +11,32 @@ import json
 import math
 import re
 import sys
+from functools import partial
 
 import numpy as np
 import pytest
 from param_sets import WINDOW_SET
+from rounding import boundary_rtol, frequency_rtol, gamma
 
 import bogie_rs as br
 from bogie_rs import BogieParams, cli
+from bogie_rs import reference as ref
 
 pytest.importorskip("scipy.optimize")
 
 P = BogieParams()
+#: L-BFGS-B's ftol in optimise(): it stops once an iteration improves the objective by
+#: less than this fraction of it; converging superlinearly, it is then that close to the
+#: optimum it approaches.
+FTOL = 1e-13
+
+
+def slack(r: br.OptimisationResult) -> float:
+    """How far (relative) a scan's best point may lie above the optimiser's V_cr: the
+    stopping rule's FTOL, and both V_cr's rounding (the crossing's rounding bound at the
+    optimum, tests/rounding.py) on either side."""
+    v = r.critical_speed
+    return FTOL + 2 * boundary_rtol(lambda u: ref.state_matrix(r.params, u), v)
 
 
 def scan(p: BogieParams, name: str, values: np.ndarray) -> np.ndarray:
@@ -37,7 +52,9 @@ def test_1d_smooth_optimum_matches_a_dense_scan() -> None:
     assert 0 < k < grid.size - 1  # interior
     assert r.status == "converged" and r.success and not r.on_kink and not r.saturated
     # not beaten by any scan point, and no better than the scan by more than its resolution
-    assert r.critical_speed >= v.max() - 1e-9 * v.max()
+    assert r.critical_speed >= v.max() * (1 - slack(r))
+    # the scan's resolution: a smooth maximum between grid points (ratio 1.00115) misses
+    # by V'' (x dx)^2 / 8 at most, 1e-6 of V here with room to spare
     assert r.critical_speed - v.max() < 1e-6 * v.max()
     assert grid[k - 1] <= r.params.c_y <= grid[k + 1]
     assert r.critical_speed == br.critical_speed(r.params)  # the reported V_cr is the set's
@@ -54,7 +71,7 @@ def test_2d_optimum_is_not_beaten_by_a_stability_map() -> None:
     r = br.optimise(P, bounds)
     m = br.stability_map(P, "k_x", np.geomspace(1e5, 5e6, 41), "k_y", np.geomspace(1e5, 5e6, 37))
     assert np.all(np.isfinite(m.vcr))
-    assert r.critical_speed >= m.vcr.max() * (1 - 1e-9)
+    assert r.critical_speed >= m.vcr.max() * (1 - slack(r))
     assert r.success and not r.on_kink and not r.saturated
     # V_cr increases with both stiffnesses here: the optimum is the upper corner
     assert r.active_bounds == {"k_x": "upper", "k_y": "upper"}
@@ -68,7 +85,7 @@ def test_2d_optimum_on_a_ridge_of_two_modes_is_not_beaten_by_a_stability_map() -
     r = br.optimise(start, {"m_f": (3000.0, 12000.0), "c_y": (1e3, 1e5)})
     mf, cy = np.linspace(3000.0, 12000.0, 61), np.geomspace(1e3, 1e5, 67)
     m = br.stability_map(start, "m_f", mf, "c_y", cy)
-    assert r.critical_speed >= m.vcr.max() * (1 - 1e-9)
+    assert r.critical_speed >= m.vcr.max() * (1 - slack(r))
     assert r.on_kink and r.status == "kink" and r.kink is not None
     assert abs(r.kink.frequency_before - r.kink.frequency_after) > 1.0
 
@@ -80,7 +97,10 @@ def test_history_is_consistent() -> None:
         q = P.replace(**it.values)
         assert it.critical_speed == br.critical_speed(q)
         mode = br.critical_mode(q)
-        assert mode is not None and it.frequency == pytest.approx(mode.frequency, rel=1e-9)
+        # f at V_cr by two paths (the sensitivities and the critical mode), each within
+        # the crossing frequency's rounding bound (tests/rounding.py)
+        tol = 2 * frequency_rtol(partial(ref.state_matrix, q), it.critical_speed) + gamma(4)
+        assert mode is not None and it.frequency == pytest.approx(mode.frequency, rel=tol)
         assert set(it.gradient) == {"k_x", "c_y"}
         for name, (lo, hi) in r.bounds.items():
             assert lo <= it.values[name] <= hi
@@ -98,7 +118,7 @@ def test_kink_where_two_modes_cross() -> None:
     grid = np.linspace(3000.0, 12000.0, 9001)
     v = scan(P, "m_f", grid)
     k = int(np.argmax(v))
-    assert r.critical_speed >= v.max() - 1e-9 * v.max()
+    assert r.critical_speed >= v.max() * (1 - slack(r))
     assert r.critical_speed - v.max() < 2e-3  # the scan misses the kink by < 1 kg
     assert grid[k - 1] <= r.params.m_f <= grid[k + 1]
     assert r.on_kink and r.status == "kink" and r.kink is not None
@@ -132,7 +152,7 @@ def test_jump_where_a_window_of_instability_opens() -> None:
     v = scan(p, "k_s", grid)
     k = int(np.argmax(v))
     assert v[k] - v[k + 1] > 30.0  # the jump is just after the scan's maximum
-    assert r.critical_speed >= v.max() - 1e-9 * v.max()
+    assert r.critical_speed >= v.max() * (1 - slack(r))
     assert grid[k] <= r.params.k_s <= grid[k + 1]
     assert r.on_kink and r.status == "jump" and r.kink is not None and r.kink.kind == "jump"
     assert "V_cr jumps" in r.message
@@ -146,7 +166,7 @@ def test_mode_switch_between_iterates_is_flagged() -> None:
     p = BogieParams(**WINDOW_SET).replace(k_s=400e3, r0=0.515)
     r = br.optimise(p, {"r0": (0.515, 0.545)})
     v = scan(p, "r0", np.linspace(0.515, 0.545, 601))
-    assert r.critical_speed >= v.max() * (1 - 1e-9)
+    assert r.critical_speed >= v.max() * (1 - slack(r))
     assert r.status == "converged" and r.active_bounds == {"r0": "upper"} and not r.on_kink
     switched = [it for it in r.history if it.mode_switch]
     assert len(switched) == 1
@@ -179,7 +199,7 @@ def test_linear_and_log_scale_find_the_same_optimum() -> None:
     a = br.optimise(P, {"c_y": (1e3, 1e5)}, log_scale=False)
     b = br.optimise(P, {"c_y": (1e3, 1e5)}, log_scale=["c_y"])
     assert a.log_scale == {"c_y": False} and b.log_scale == {"c_y": True}
-    assert a.critical_speed == pytest.approx(b.critical_speed, rel=1e-9)
+    assert a.critical_speed == pytest.approx(b.critical_speed, rel=slack(a) + slack(b))
 
 
 def test_scipy_missing(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rounding import gamma
 
 pytest.importorskip("matplotlib")
 
@@ -96,8 +97,12 @@ def test_direction_measure_on_synthetic_maps() -> None:
     gx, gy = np.meshgrid(x, y, indexing="ij")
     rising = 50.0 + 10.0 * np.log(gx / 1e5) - 2.0 * np.log(gy / 1e5)
     dx, dy = paper.log_gradients(_map(rising, x, y))
-    np.testing.assert_allclose(dx, 10.0, rtol=1e-9)
-    np.testing.assert_allclose(dy, -2.0, rtol=1e-9)
+    # differences of a function linear in the logarithms (no truncation): the map's
+    # values carry a few roundings of their terms (|V| <= 100 here), over the log step
+    step = min(np.log(x[1] / x[0]), np.log(y[1] / y[0]))
+    noise = 2 * gamma(8) * 100.0 / step
+    np.testing.assert_allclose(dx, 10.0, rtol=0, atol=noise)
+    np.testing.assert_allclose(dy, -2.0, rtol=0, atol=noise)
     assert paper.direction_verdict(dx, 1)[0] == paper.HOLDS
     assert paper.direction_verdict(dx, -1)[0] == paper.FAILS
     assert paper.direction_verdict(dy, -1)[0] == paper.HOLDS
@@ -106,7 +111,7 @@ def test_direction_measure_on_synthetic_maps() -> None:
     hx, _ = paper.log_gradients(_map(hump, x, y))
     assert paper.direction_verdict(hx, 1)[0] == paper.PARTLY
     verdict, ratio = paper.compare_sensitivity(dx, dy)
-    assert verdict == paper.HOLDS and ratio == pytest.approx(5.0)
+    assert verdict == paper.HOLDS and ratio == pytest.approx(5.0, rel=noise / 2.0 + noise / 10.0)
     assert paper.compare_sensitivity(dy, dx)[0] == paper.FAILS
     assert paper.compare_sensitivity(dx, dy, dominant=True)[0] == paper.HOLDS
     assert paper.compare_sensitivity(dx, 3.0 * dy, dominant=True)[0] == paper.PARTLY

@@ -161,7 +161,7 @@ def test_track_modes_follows_the_modes_independently_of_the_grid():
     step = np.abs(np.diff(lam_fine, axis=0))  # per mode
     sep = np.array([plotting._separation(r) for r in lam_fine])  # per mode
     ratio = (step / np.minimum(sep[:-1], sep[1:])).max(axis=1)
-    n_real = np.sum(np.abs(lam_fine.imag) <= 1e-9 * np.abs(lam_fine), axis=1)
+    n_real = np.sum(lam_fine.imag == 0.0, axis=1)  # real eigenvalues: 1 x 1 blocks, Im = 0
     meet = np.flatnonzero(np.diff(n_real))
     assert len(meet) == 1 and 190.0 < fine[meet[0]] < 193.0
     away = np.abs(np.arange(len(ratio)) - meet[0]) > 20
@@ -192,7 +192,7 @@ def test_track_modes_real_part_crossings_do_not_swap():
         window = lam[k - 3 : k + 5, c]
         assert np.abs(np.diff(window.imag)).max() < 1.0  # 1/s: no jump between branches
         assert np.abs(np.diff(window.real)).max() < 1.0
-    assert {abs(lam[k, a].imag) < 1e-9, abs(lam[k, b].imag) < 1e-9} == {True, False}
+    assert {lam[k, a].imag == 0.0, lam[k, b].imag == 0.0} == {True, False}  # one is real
     # the hunting mode and the second Hopf mode: one column each, crossing Re = 0 once,
     # at its own Hopf speed
     for h in br.hopf_points(p):
@@ -208,7 +208,8 @@ def test_track_modes_conjugate_structure_and_scalar():
     p = BogieParams()
     lam = br.track_modes(p, np.linspace(50.0, 70.0, 21))
     for row in lam:
-        np.testing.assert_allclose(np.sort_complex(np.conj(row)), np.sort_complex(row))
+        # exact pairs: each comes out of one real 2 x 2 block as a +- i b
+        np.testing.assert_array_equal(np.sort_complex(np.conj(row)), np.sort_complex(row))
     one = br.track_modes(p, 60.0)
     np.testing.assert_array_equal(one, br.eigenvalues(p, np.array([60.0])))
     with pytest.raises(ValueError, match="speeds"):
@@ -239,7 +240,7 @@ def test_eigenvalue_plot_data_equal_the_tracked_modes(tmp_path):
     vcr = br.critical_speed(p, 65.0)
     assert ax.get_yscale() == "symlog"  # real parts down to -300 1/s
     (vline,) = [ln for ln in ax.get_lines() if ln.get_gid() == "vcr"]
-    assert vline.get_xdata()[0] == pytest.approx(vcr)
+    assert vline.get_xdata()[0] == vcr  # the line is drawn at the value itself
     assert "59.22 m/s" in vline.get_label()
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "stable" in legend and any("59.22 m/s" in t for t in legend)
@@ -294,7 +295,7 @@ def test_stable_shading_is_the_complement_of_the_unstable_intervals(params):
         expected.append((start, 250.0))
     assert len(spans) == len(expected) >= 1
     for (a, b), (c, d) in zip(spans, expected, strict=True):
-        assert a == pytest.approx(c) and b == pytest.approx(d)
+        assert a == c and b == d  # the spans are drawn at the values themselves
     if params != BogieParams():
         assert len(unstable) == 2 and len(spans) == 2  # the restabilising window
     # at the middle of every shaded span the bogie is stable, elsewhere not
@@ -361,7 +362,10 @@ def test_stability_map_contours_lie_where_vcr_has_their_level(kx_ky_map):
                 i = int(np.clip(np.searchsorted(m.x, xv, side="right") - 1, 0, len(m.x) - 2))
                 j = int(np.clip(np.searchsorted(m.y, yv, side="right") - 1, 0, len(m.y) - 2))
                 corners = m.vcr[i : i + 2, j : j + 2]
-                assert np.nanmin(corners) - 1e-9 <= level <= np.nanmax(corners) + 1e-9
+                # A vertex interpolated on a cell's edge lies on the edge both cells share,
+                # whose two corners bracket the level: the rounding of its position can
+                # only move it into the neighbour, so no slack is needed.
+                assert np.nanmin(corners) <= level <= np.nanmax(corners)
                 checked += 1
     assert checked > 20
     # a clabel per level that has a line long enough to carry one
@@ -409,7 +413,7 @@ def test_mode_shape_plot(tmp_path):
     assert mode is not None
     ax = br.plot_mode_shape(mode)
     heights = [b.get_height() for b in ax.patches]
-    np.testing.assert_allclose(heights, mode.amplitude)
+    np.testing.assert_array_equal(heights, mode.amplitude)  # bars of the values themselves
     notes = [t.get_text() for t in ax.texts]
     assert notes == [f"{ph:+.0f}°" for ph in mode.phase_deg]
     assert "59.22 m/s" in ax.get_title() and "Hz" in ax.get_title()
@@ -427,7 +431,7 @@ def test_sensitivity_tornado_plot(tmp_path):
     widths = [b.get_width() for b in ax.patches]
     ranked = [r for r in sens.ranked() if r.elasticity != 0.0]
     assert len(widths) == 19  # E, nu, rail_head_radius do not enter the simplified law
-    np.testing.assert_allclose(widths, [r.elasticity for r in ranked])
+    np.testing.assert_array_equal(widths, [r.elasticity for r in ranked])  # the values
     # the largest |elasticity| at the top, sign by colour
     ys = [b.get_y() for b in ax.patches]
     assert ys == sorted(ys, reverse=True)

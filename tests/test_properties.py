@@ -87,9 +87,10 @@ def tolerance(p: BogieParams, V: float) -> float:
 # ---------------------------------------------------------------------------------------
 
 #: Relative to the spectral radius. Defective eigenvalues (zero stiffnesses give zero
-#: eigenvalues in Jordan blocks) move by eps^(1/k) for a block of size k: 1.5e-8 for
-#: k = 2, 6e-6 for k = 3 (hypothesis found 1.0e-6 on a set without stiffness and conicity).
-EIGEN_RTOL = 1e-5
+#: eigenvalues in Jordan blocks) move by eps^(1/k) of the radius for a block of size k:
+#: 1.5e-8 for k = 2, 6e-6 for k = 3, the largest block of a persistent zero here (a
+#: triple zero is refused: docs/errors.md); two solvers: twice that.
+EIGEN_RTOL = 2 * np.finfo(float).eps ** (1 / 3)
 
 
 @SETTINGS

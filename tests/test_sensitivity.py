@@ -25,7 +25,7 @@ import pickle
 import numpy as np
 import pytest
 from conftest import random_param_sets
-from rounding import EPS, boundary_rtol, crossing, gamma
+from rounding import EPS, boundary_rtol, crossing, frequency_rtol, gamma
 from scipy.linalg import matrix_balance
 
 import bogie_rs as br
@@ -43,7 +43,8 @@ NEGLIGIBLE = 1e-3
 
 
 def _noise(p: br.BogieParams, contact: str, hertz: str) -> tuple[float, float]:
-    """The rounding bounds (nu_V in m/s, nu_f in Hz) on V_cr and on f at V_cr."""
+    """The rounding bounds (nu_V in m/s, nu_f in Hz) on V_cr and on f at V_cr
+    (tests/rounding.py, boundary_rtol and frequency_rtol)."""
     v = br.critical_speed(p, contact=contact, hertz=hertz)
 
     def matrix(u: float) -> np.ndarray:
@@ -51,13 +52,8 @@ def _noise(p: br.BogieParams, contact: str, hertz: str) -> tuple[float, float]:
             return ref_nonlinear.state_matrix_kalker(p, u, hertz)
         return ref.state_matrix(p, u)
 
-    nu_v = boundary_rtol(matrix, v) * v
-    lam, bound, _ = crossing(matrix, v)
-    h = 1e-6 * v
-    near = [np.linalg.eigvals(matrix(u)) for u in (v - h, v + h)]
-    moved = [z[np.argmin(np.abs(z - lam))] for z in near]
-    d_imag = abs((moved[1] - moved[0]).imag) / (2 * h)
-    return nu_v, (bound + d_imag * nu_v) / (2 * math.pi)
+    lam, _, _ = crossing(matrix, v)
+    return boundary_rtol(matrix, v) * v, frequency_rtol(matrix, v) * abs(lam.imag) / (2 * math.pi)
 
 
 def _elasticity_rtol(p: br.BogieParams, contact: str = "simplified") -> tuple[float, float]:

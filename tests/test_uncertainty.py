@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rounding import gamma
 
 import bogie_rs as br
 from bogie_rs import BogieParams
@@ -117,7 +118,12 @@ def test_quantiles_with_samples_stable_up_to_v_max() -> None:
     s = sorted(mc.vcr.tolist())
     for q in np.linspace(0.0, 1.0, 41):
         got, want = mc.quantiles(q), _type7(s, float(q))
-        assert got == pytest.approx(want, rel=1e-14) or got == want == math.inf, (q, got, want)
+        # a + g (b - a) (or its equivalent) on the two neighbouring order statistics: four
+        # roundings of terms no larger than the larger neighbour, on either side
+        k = min(int((len(s) - 1) * q), len(s) - 2)
+        terms = max(abs(s[k]), abs(s[k + 1])) if math.isfinite(s[k + 1]) else abs(s[k])
+        close = abs(got - want) <= 2 * gamma(4) * terms
+        assert close or got == want == math.inf, (q, got, want)
     assert mc.quantiles(1.0) == math.inf and math.isfinite(mc.quantiles(0.0))
 
 
@@ -129,8 +135,11 @@ def test_probability_below_matches_an_independent_count() -> None:
         count = sum(1 for x in mc.vcr.tolist() if x < v)
         assert pr.count == count and pr.n == 2000 and pr.estimate == count / 2000
         ci = scipy_stats.binomtest(count, 2000).proportion_ci(0.95, method="wilson")
-        assert pr.low == pytest.approx(ci.low, abs=1e-12)
-        assert pr.high == pytest.approx(ci.high, abs=1e-12)
+        # Wilson's formula in another order: about 16 roundings of terms below 4 in size
+        # (p, z^2 / 2n, z sqrt(...), the division by 1 + z^2 / n); z from two normal
+        # quantile functions, each within a few ulps
+        assert pr.low == pytest.approx(ci.low, rel=0, abs=2 * gamma(16) * 4)
+        assert pr.high == pytest.approx(ci.high, rel=0, abs=2 * gamma(16) * 4)
         assert pr.low <= pr.estimate <= pr.high
     assert mc.probability_below(50.0).count == 0  # default +-10 %: far from 50 m/s
     assert mc.probability_below(300.0).count == 2000
@@ -163,7 +172,12 @@ def test_scipy_like_distribution_objects() -> None:
     scipy_stats = pytest.importorskip("scipy.stats")
     named = br.monte_carlo(P, {"c_y": ("normal", 1e4, 1e3)}, 200, seed=1)
     frozen = br.monte_carlo(P, {"c_y": scipy_stats.norm(1e4, 1e3)}, 200, seed=1)
-    np.testing.assert_allclose(frozen.samples["c_y"], named.samples["c_y"], rtol=1e-12)
+    # loc + scale z from the same standard normal draws: two roundings of terms up to
+    # 1e4 + 1e3 |z| (|z| < 6), on either side
+    scale = 1e4 + 1e3 * np.abs((named.samples["c_y"] - 1e4) / 1e3)
+    np.testing.assert_allclose(
+        frozen.samples["c_y"], named.samples["c_y"], rtol=0, atol=2 * gamma(2) * scale.max()
+    )
     tri = br.monte_carlo(P, {"c_y": scipy_stats.triang(0.5, loc=5e3, scale=1e4)}, 50, seed=1)
     assert np.all((tri.samples["c_y"] >= 5e3) & (tri.samples["c_y"] <= 1.5e4))
     assert "norm" in frozen.summary() or "rv_" in frozen.summary()
