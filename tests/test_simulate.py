@@ -48,7 +48,10 @@ def eigen_solution(
     y = np.array([(W @ (np.exp(lam * tk) * c)).real for tk in t])
     _, kappa, norm_b = eigen_conditions(A)
     exponent = 8**2 * EPS * norm_b * float(kappa.max()) * float(t[-1])
-    return y, 2 * 8 * float(np.linalg.cond(W, 1)) * EPS + exponent + expm_tolerance(p, V, t, x0)
+    # NumPy 2.2 (the last for Python 3.10) returns the 1-norm condition number of a complex
+    # matrix as a complex number (imaginary part 0); float() of it warns.
+    cond_w = float(np.linalg.cond(W, 1).real)
+    return y, 2 * 8 * cond_w * EPS + exponent + expm_tolerance(p, V, t, x0)
 
 
 # ---------------------------------------------------------------------------------------
