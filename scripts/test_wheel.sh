@@ -4,12 +4,12 @@
 # 1. A fresh virtual environment in a temporary directory, run with a PATH from which every
 #    directory holding cargo, rustc or rustup is removed (checked: `command -v cargo` fails).
 # 2. The wheel of this version for this platform, from dist/ only (never built from the
-#    sdist: --only-binary), with its dependencies and pytest + hypothesis from PyPI, as
-#    wheels only (nothing is compiled).
+#    sdist: --only-binary), with its dependencies and pytest, hypothesis and scipy from PyPI,
+#    as wheels only (nothing is compiled).
 # 3. `bogie-rs --version` must print the version of Cargo.toml, `bogie-rs critical-speed`
 #    the default set's V_cr.
-# 4. A subset of tests/ that needs only numpy, pytest and hypothesis, copied with conftest.py
-#    and its helpers into the temporary directory, where the repository's python/ is not
+# 4. A subset of tests/ that needs only numpy, pytest, hypothesis and scipy, copied with conftest.py
+#    and the other helper modules into the temporary directory, where the repository's python/ is not
 #    importable; bogie_rs must come from the environment's site-packages.
 # 5. The sdist must hold every file that a source build needs.
 #
@@ -22,9 +22,15 @@ version=$(sed -n 's/^version = "\(.*\)"$/\1/p' "$root/Cargo.toml" | head -n 1)
 
 # The test subset: the stability analysis, the model and its eigenvalues, time responses,
 # error handling and the contact model, each against the NumPy reference implementation
-# shipped in the package (bogie_rs.reference). No scipy, matplotlib, pandas, xarray or dask.
+# shipped in the package (bogie_rs.reference). scipy for the rounding bounds of the tests'
+# tolerances (tests/rounding.py balances matrices with it); no matplotlib, pandas, xarray or
+# dask.
 subset=(test_stability.py test_model.py test_simulate.py test_errors.py test_contact.py)
-helpers=(conftest.py param_sets.py)
+# With conftest.py, every helper module of tests/ (the files not named test_*.py).
+helpers=()
+for f in "$root"/tests/*.py; do
+    case $(basename "$f") in test_*) ;; *) helpers+=("$(basename "$f")") ;; esac
+done
 # Of the reference sweep over 300 random sets in 10 chunks of 30, the first chunk is enough
 # here (the whole sweep runs in the repository's test suite).
 deselect=()
@@ -65,8 +71,8 @@ echo "== install bogie_rs $version from dist/"
 "$py" -m pip install --quiet --no-index --find-links "$root/dist" --only-binary bogie_rs \
     --no-deps "bogie_rs==$version"
 "$py" -m pip install --quiet --only-binary :all: --find-links "$root/dist" \
-    "bogie_rs==$version" "pytest>=7" "hypothesis>=6"
-"$py" -m pip list --format=freeze | grep -i -E '^(bogie.rs|numpy|pytest|hypothesis)=='
+    "bogie_rs==$version" "pytest>=7" "hypothesis>=6" "scipy>=1.10"
+"$py" -m pip list --format=freeze | grep -i -E '^(bogie.rs|numpy|pytest|hypothesis|scipy)=='
 
 echo "== the command line"
 got=$(bogie-rs --version | tr -d '\r')  # no CR from Windows consoles
@@ -84,7 +90,7 @@ if [ "$vcr" != "59.2234" ]; then
     exit 1
 fi
 
-echo "== tests against the installed wheel: ${subset[*]}"
+echo "== tests against the installed wheel: ${subset[*]} (helpers: ${helpers[*]})"
 mkdir "$tmp/run" "$tmp/run/tests"
 for f in "${subset[@]}" "${helpers[@]}"; do cp "$root/tests/$f" "$tmp/run/tests/"; done
 # The pytest settings of the repository (strict markers, warnings are errors).
