@@ -8,9 +8,10 @@
 #    as wheels only (nothing is compiled).
 # 3. `bogie-rs --version` must print the version of Cargo.toml, `bogie-rs critical-speed`
 #    the default set's V_cr.
-# 4. A subset of tests/ that needs only numpy, pytest, hypothesis and scipy, copied with conftest.py
-#    and the other helper modules into the temporary directory, where the repository's python/ is not
-#    importable; bogie_rs must come from the environment's site-packages.
+# 4. A subset of tests/ that needs only numpy, pytest, hypothesis and scipy, copied with
+#    conftest.py and the other helper modules into the temporary directory, where the
+#    repository's python/ is not importable; bogie_rs must come from the environment's
+#    site-packages, and bogie_rs.__version__ must be the version of Cargo.toml.
 # 5. The sdist must hold every file that a source build needs.
 #
 # Environment: PYTHON (default python3) is the interpreter that the environment is made
