@@ -36,7 +36,8 @@ done
 # here (the whole sweep runs in the repository's test suite).
 deselect=()
 for chunk in 1 2 3 4 5 6 7 8 9; do
-    deselect+=(--deselect "tests/test_stability.py::test_intervals_and_critical_speed_match_reference[$chunk]")
+    deselect+=(--deselect
+        "tests/test_stability.py::test_intervals_and_critical_speed_match_reference[$chunk]")
 done
 
 tmp=$(mktemp -d)
