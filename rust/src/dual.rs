@@ -250,12 +250,16 @@ mod tests {
         for x in [0.3, 0.9, 1.4] {
             let d = g(Dual::var(x));
             assert_eq!(d.re, g(x));
-            let fd = diff(g::<f64>, x, 1e-5);
-            assert!(
-                (d.du - fd).abs() < 1e-8 * (1.0 + fd.abs()),
-                "{x}: {} vs {fd}",
-                d.du
-            );
+            // Central differences: truncation estimated from the step 2h (second order:
+            // (D(2h) - D(h)) / 3, twice that for the estimate's own error), rounding of
+            // the two values (a few dozen operations each) over 2h; the dual number's own
+            // rounding, as many operations, relative.
+            let h = 1e-5;
+            let (fd, fd2) = (diff(g::<f64>, x, h), diff(g::<f64>, x, 2.0 * h));
+            let noise = crate::rounding::gamma(32) * g(x).abs().max(g(x + h).abs()) / h;
+            let bound =
+                2.0 * (fd2 - fd).abs() / 3.0 + noise + crate::rounding::gamma(32) * fd.abs();
+            assert!((d.du - fd).abs() <= bound, "{x}: {} vs {fd}", d.du);
         }
     }
 

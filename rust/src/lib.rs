@@ -28,6 +28,9 @@ pub mod roots;
 pub mod sensitivity;
 pub mod sweep;
 
+#[cfg(test)]
+mod rounding;
+
 #[cfg(feature = "python")]
 mod py;
 

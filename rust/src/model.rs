@@ -265,11 +265,26 @@ mod tests {
                 let rk = residual(&p, v, &e, &z, &z);
                 let rc = residual(&p, v, &z, &e, &z);
                 let rm = residual(&p, v, &z, &z, &e);
+                // The same terms (each a product of up to four factors) summed in the
+                // residual's order and in the matrices': within gamma(16) of the terms'
+                // magnitudes on either side. The terms: the row's entries, plus those that
+                // cancel within an entry (2 f22, the conicity terms, K_b, k_s l / 2 and
+                // k_s l^2 / 4 against them), counted twice.
+                let (f11, f22) = (p.mu_x * p.Q, p.mu_y * p.Q);
+                let cone = f11 * p.s * p.delta0 / p.r0;
+                let cancelling = 2.0 * f22 + cone * (1.0 + p.l / 2.0) + p.K_b;
+                let cancelling = cancelling + p.k_s * p.l / 2.0 + p.k_s * p.l * p.l / 4.0;
                 for i in 0..4 {
-                    let tol = 1e-9 * (1.0 + rk[i].abs() + rc[i].abs());
-                    assert!((sys.k[(i, j)] - rk[i]).abs() < tol, "K[{i},{j}]");
-                    assert!((c[(i, j)] - rc[i]).abs() < tol, "C[{i},{j}] at V={v}");
-                    assert!((sys.m[(i, j)] - rm[i]).abs() < tol, "M[{i},{j}]");
+                    let terms = |m: &Mat4| (0..4).map(|c| m[(i, c)].abs()).sum::<f64>();
+                    let tk = terms(&sys.k) + 2.0 * cancelling;
+                    let tc = terms(&sys.c0) + terms(&sys.c1) / v;
+                    let noise = |t: f64| 2.0 * crate::rounding::gamma(16) * t;
+                    assert!((sys.k[(i, j)] - rk[i]).abs() <= noise(tk), "K[{i},{j}]");
+                    assert!(
+                        (c[(i, j)] - rc[i]).abs() <= noise(tc),
+                        "C[{i},{j}] at V={v}"
+                    );
+                    assert_eq!(sys.m[(i, j)], rm[i], "M[{i},{j}]");
                 }
             }
         }
@@ -287,10 +302,16 @@ mod tests {
             for j in 0..4 {
                 assert_eq!(a[(i, j)], 0.0);
                 assert_eq!(a[(i, j + 4)], if i == j { 1.0 } else { 0.0 });
-                assert!((a[(i + 4, j)] - lower_left[(i, j)]).abs() <= 1e-12 * lower_left.amax());
+                // M is diagonal: 1/m times the entry here (two roundings, the inverse
+                // and the product with zeros exact) and in the state matrices, where C(V)
+                // = C0 + C1 / V adds two more of its terms.
+                let g = crate::rounding::gamma;
                 assert!(
-                    (a[(i + 4, j + 4)] - lower_right[(i, j)]).abs() <= 1e-12 * lower_right.amax()
+                    (a[(i + 4, j)] - lower_left[(i, j)]).abs()
+                        <= 2.0 * g(2) * lower_left[(i, j)].abs()
                 );
+                let terms = (minv * (sys.c0.abs() + sys.c1.abs() / 60.0))[(i, j)];
+                assert!((a[(i + 4, j + 4)] - lower_right[(i, j)]).abs() <= 2.0 * g(4) * terms);
             }
         }
     }

@@ -229,7 +229,13 @@ mod tests {
             x[j] = h;
             let col = (model.rhs(&x).unwrap() - model.rhs(&(-x)).unwrap()) / (2.0 * h);
             for i in 0..8 {
-                let tol = 1e-5 * (1.0 + a.column(j).amax());
+                // The right-hand side is linear in x up to O(h^2) terms (the creep
+                // coefficients move with the radius, the creepages with x: their product's
+                // even part cancels in the central difference, the odd O(h^3) part is
+                // 1e-18 of the entries). Rounding: each evaluation within gamma(64) of its
+                // row's terms at x (the row's entries' magnitudes times h), over 2h.
+                let terms = a.row(i).abs().sum();
+                let tol = 2.0 * crate::rounding::gamma(64) * terms + h * h * terms;
                 assert!(
                     (col[i] - a[(i, j)]).abs() < tol,
                     "A[{i},{j}]: {} vs {}",
@@ -253,8 +259,12 @@ mod tests {
         let no_spin =
             model::state_matrices(&model::system_matrices(&p, &Creep { f23: 0.0, ..creep }));
         let simplified = model::simplified_state_matrices(&q);
-        assert!((no_spin.a0 - simplified.a0).amax() <= 1e-12 * simplified.a0.amax());
-        assert!((no_spin.a1 - simplified.a1).amax() <= 1e-12 * simplified.a1.amax());
+        // mu = f / Q and back: two roundings more in the creep terms; each entry within
+        // gamma(16 + 2) of its terms on either side, which the four entries of a row
+        // bound (every term appears uncancelled in some entry of its block).
+        let g = 2.0 * crate::rounding::gamma(18) * 4.0;
+        assert!((no_spin.a0 - simplified.a0).amax() <= g * simplified.a0.amax());
+        assert!((no_spin.a1 - simplified.a1).amax() <= g * simplified.a1.amax());
     }
 
     #[test]

@@ -106,7 +106,11 @@ mod tests {
         let r = brent(|x| Ok(x * x - 2.0), 0.0, 2.0, -2.0, 2.0, 0.0).unwrap();
         assert!((r - 2f64.sqrt()).abs() <= 4.0 * f64::EPSILON);
         let r = brent(|x| Ok(x.cos() - x), 0.0, 1.0, 1.0, 1f64.cos() - 1.0, 1e-15).unwrap();
-        assert!((r.cos() - r).abs() < 1e-15);
+        // Within brent's tolerance 2 EPS |r| + xtol / 2 of the root, where |f'| = 1 + sin r
+        // < 2; f itself (cos within an ulp, one subtraction) rounds within gamma(2).
+        let eps = f64::EPSILON;
+        let bound = 2.0 * (2.0 * eps * r + 0.5e-15) + crate::rounding::gamma(2);
+        assert!((r.cos() - r).abs() <= bound);
     }
 
     #[test]
@@ -134,6 +138,7 @@ mod tests {
             1e-14,
         )
         .unwrap();
-        assert!((r - 0.3).abs() < 1e-13);
+        // The bracket around the jump ends narrower than twice brent's tolerance.
+        assert!((r - 0.3).abs() <= 2.0 * (2.0 * f64::EPSILON * 0.3 + 0.5e-14));
     }
 }

@@ -363,8 +363,10 @@ mod tests {
 
     #[test]
     fn state_matrix_derivatives_match_central_differences() {
-        // Central differences with the relative step h = 1e-5: truncation ~h^2 = 1e-10 and
-        // rounding ~1e-16/h = 1e-11 relative to the matrices' scale; 1e-7 leaves a margin.
+        // Central differences with the relative step h = 1e-5. Rounding: each matrix is
+        // within gamma(16) of its terms (at most 4 times the largest entry), over 2 step;
+        // truncation: estimated from the step 2h ((D(2h) - D(h)) / 3, twice that for the
+        // estimate's own error). In units of the step (the test's err), against scale.
         let h = 1e-5;
         let mut sets = random_sets(11, 6);
         sets.push(BogieParams::default());
@@ -375,16 +377,37 @@ mod tests {
                 let values = p.to_array();
                 for k in 0..N_PARAMS {
                     let step = h * values[k].abs().max(1e-3);
-                    let plus = state_matrices_for(&with(p, k, values[k] + step), law).unwrap();
-                    let minus = state_matrices_for(&with(p, k, values[k] - step), law).unwrap();
-                    for (ad, fp, fm, scale) in [
-                        (d[k].a0, plus.a0, minus.a0, base.a0.amax()),
-                        (d[k].a1, plus.a1, minus.a1, base.a1.amax()),
+                    let at = |x: f64| state_matrices_for(&with(p, k, x), law).unwrap();
+                    let (plus, minus) = (at(values[k] + step), at(values[k] - step));
+                    let (plus2, minus2) = (at(values[k] + 2.0 * step), at(values[k] - 2.0 * step));
+                    for (ad, fp, fm, fp2, fm2, scale) in [
+                        (
+                            d[k].a0,
+                            plus.a0,
+                            minus.a0,
+                            plus2.a0,
+                            minus2.a0,
+                            base.a0.amax(),
+                        ),
+                        (
+                            d[k].a1,
+                            plus.a1,
+                            minus.a1,
+                            plus2.a1,
+                            minus2.a1,
+                            base.a1.amax(),
+                        ),
                     ] {
                         let fd = (fp - fm) / (2.0 * step);
+                        let fd2 = (fp2 - fm2) / (4.0 * step);
                         let err = (ad - fd).amax() * step;
+                        let truncation = 2.0 * (fd2 - fd).amax() / 3.0 * step;
+                        let rounding = crate::rounding::gamma(16) * 4.0 * scale;
+                        // The exact derivative's own rounding (dual numbers: as many
+                        // operations as the matrices), of the derivative's size.
+                        let own = crate::rounding::gamma(32) * ad.amax() * step;
                         assert!(
-                            err <= 1e-7 * scale,
+                            err <= truncation + rounding + own,
                             "{} ({law:?}): |dA - FD| h = {err:e}, scale {scale:e}",
                             PARAMS[k].name
                         );
@@ -425,8 +448,14 @@ mod tests {
             for h in [HertzMethod::Exact, HertzMethod::Shabana] {
                 let c = crate::nonlinear::linearised_creep(&p, h).unwrap();
                 let v = creep_of(&p.to_array(), ContactLaw::Kalker(h)).unwrap();
+                // The same contact computation with and without derivatives carried along:
+                // the values' operations differ only in order, within the contact chain's
+                // few dozen roundings (Hertz, Kalker's spline, the products).
                 for (x, y) in [(c.f11, v[0]), (c.f22, v[1]), (c.f23, v[2])] {
-                    assert!((x - y).abs() <= 1e-14 * x.abs(), "{x} vs {y}");
+                    assert!(
+                        (x - y).abs() <= crate::rounding::gamma(64) * x.abs(),
+                        "{x} vs {y}"
+                    );
                 }
             }
         }

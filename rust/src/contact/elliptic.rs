@@ -117,15 +117,42 @@ pub fn complete_ke<T: Real>(w: T) -> Result<(T, T)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rounding::{gamma, EPS};
     use std::f64::consts::PI;
+
+    /// Carlson's duplication is a contraction (rounding does not accumulate): the result
+    /// is within 8 EPS of its value.
+    const DUPLICATION: f64 = 8.0 * EPS;
+
+    /// `x` equals a published value printed with its last digit at `last` (half a unit
+    /// of it) up to the duplication's rounding.
+    fn published(x: f64, want: f64, last: f64) -> bool {
+        (x - want).abs() <= 0.5 * last + DUPLICATION * want.abs()
+    }
 
     #[test]
     fn carlson_reference_values() {
-        // Carlson (1995), section 3 test values.
-        assert!((carlson_rf(1.0, 2.0, 0.0).unwrap() - 1.311_028_777_146_1).abs() < 1e-13);
-        assert!((carlson_rf(2.0, 3.0, 4.0).unwrap() - 0.584_082_841_677_15).abs() < 1e-13);
-        assert!((carlson_rd(0.0, 2.0, 1.0).unwrap() - 1.797_210_352_103_4).abs() < 1e-13);
-        assert!((carlson_rd(2.0, 3.0, 4.0).unwrap() - 0.165_105_272_942_61).abs() < 1e-13);
+        // Carlson (1995), section 3 test values, 14 significant digits.
+        assert!(published(
+            carlson_rf(1.0, 2.0, 0.0).unwrap(),
+            1.311_028_777_146_1,
+            1e-13
+        ));
+        assert!(published(
+            carlson_rf(2.0, 3.0, 4.0).unwrap(),
+            0.584_082_841_677_15,
+            1e-14
+        ));
+        assert!(published(
+            carlson_rd(0.0, 2.0, 1.0).unwrap(),
+            1.797_210_352_103_4,
+            1e-13
+        ));
+        assert!(published(
+            carlson_rd(2.0, 3.0, 4.0).unwrap(),
+            0.165_105_272_942_61,
+            1e-14
+        ));
         assert!(carlson_rf(0.0, 0.0, 1.0).is_err());
         assert!(carlson_rd(1.0, 1.0, 0.0).is_err());
     }
@@ -133,17 +160,20 @@ mod tests {
     #[test]
     fn complete_integrals_known_values_and_legendre_relation() {
         let (k0, e0) = complete_ke(1.0).unwrap();
-        assert!((k0 - PI / 2.0).abs() < 1e-15 && (e0 - PI / 2.0).abs() < 1e-15);
-        // e = 1/sqrt(2): K = 1.8540746773013719, E = 1.3506438810476755
+        assert!(published(k0, PI / 2.0, 0.0) && published(e0, PI / 2.0, 0.0));
+        // e = 1/sqrt(2): K = 1.8540746773013719, E = 1.3506438810476755 (17 digits)
         let (k, e) = complete_ke(0.5).unwrap();
-        assert!((k - 1.854_074_677_301_371_9).abs() < 1e-14);
-        assert!((e - 1.350_643_881_047_675_5).abs() < 1e-14);
-        // Legendre: E K' + E' K - K K' = pi/2, for complementary moduli.
+        assert!(published(k, 1.854_074_677_301_371_9, 1e-16));
+        assert!(published(e, 1.350_643_881_047_675_5, 1e-16));
+        // Legendre: E K' + E' K - K K' = pi/2, for complementary moduli: the four
+        // integrals' errors and the three products and two sums, of the terms' size.
         for w in [1e-8, 1e-3, 0.1, 0.37, 0.9] {
             let (k1, e1) = complete_ke(w).unwrap();
             let (k2, e2) = complete_ke(1.0 - w).unwrap();
             let legendre = e1 * k2 + e2 * k1 - k1 * k2;
-            assert!((legendre - PI / 2.0).abs() < 1e-13, "w = {w}: {legendre}");
+            let terms = e1 * k2 + e2 * k1 + k1 * k2;
+            let bound = (gamma(4) + 2.0 * 2.0 * DUPLICATION) * terms + gamma(1);
+            assert!((legendre - PI / 2.0).abs() <= bound, "w = {w}: {legendre}");
         }
     }
 }

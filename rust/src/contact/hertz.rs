@@ -305,6 +305,15 @@ impl HertzTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rounding::{gamma, EPS};
+
+    /// Half a unit of the 6th significant digit of a value printed with `%g` (the
+    /// table's precision), plus the computation's own rounding (hertz: within
+    /// `(4 |ln(B/A)| / 2 + 8) EPS`, see tests/rounding.py's hertz_rtol).
+    fn printed(x: f64, want: f64, ratio: f64) -> bool {
+        let half_unit = 0.5 * 10f64.powf(want.abs().log10().floor() - 5.0);
+        (x - want).abs() <= half_unit + (2.0 * ratio.ln().abs() + 8.0) * EPS * want.abs()
+    }
 
     const TABLE_CSV: &str = include_str!("../../../python/bogie_rs/data/hertz_mn_table.csv");
 
@@ -323,16 +332,17 @@ mod tests {
     fn exact_coefficients_match_the_shared_table() {
         for row in table_rows() {
             let theta = row[0].to_radians();
-            let (m, n) = mn_exact(ratio_from_theta(theta)).unwrap();
+            let ratio = ratio_from_theta(theta);
+            let (m, n) = mn_exact(ratio).unwrap();
             // The table prints 6 significant digits.
             assert!(
-                (m / row[1] - 1.0).abs() < 2e-5,
+                printed(m, row[1], ratio),
                 "theta {}: m {m} vs {}",
                 row[0],
                 row[1]
             );
             assert!(
-                (n / row[2] - 1.0).abs() < 2e-5,
+                printed(n, row[2], ratio),
                 "theta {}: n {n} vs {}",
                 row[0],
                 row[2]
@@ -343,15 +353,19 @@ mod tests {
     #[test]
     fn shabana_fit_matches_the_shared_table() {
         for row in table_rows() {
-            let (m, n) = mn_shabana(row[0].to_radians());
+            let theta = row[0].to_radians();
+            let (m, n) = mn_shabana(theta);
+            // The fit's own evaluation rounds within the exact solution's bound here
+            // (its terms cancel by less than the logarithm's factor at these angles).
+            let ratio = ratio_from_theta(theta);
             assert!(
-                (m / row[5] - 1.0).abs() < 2e-5,
+                printed(m, row[5], ratio),
                 "theta {}: m {m} vs {}",
                 row[0],
                 row[5]
             );
             assert!(
-                (n / row[6] - 1.0).abs() < 2e-5,
+                printed(n, row[6], ratio),
                 "theta {}: n {n} vs {}",
                 row[0],
                 row[6]
@@ -368,19 +382,26 @@ mod tests {
                 // B/A = [E/(1-e^2) - K] / [K - E] in the classical form (cancellation-prone
                 // near the circle, so only checked away from it).
                 if ratio > 1.01 {
+                    // The two differences cancel: their terms over their values times the
+                    // integrals' 8 EPS and four roundings; and w is the root to brent's
+                    // 1e-15 in ln w, which moves the ratio by its log-derivative (< 2).
                     let classical = (e / w - k) / (k - e);
+                    let cancel = (e / w + k) / (e / w - k).abs() + (k + e) / (k - e).abs();
+                    let bound = (8.0 * EPS + gamma(4)) * cancel + 2.0 * 1e-15;
                     assert!(
-                        (classical / ratio - 1.0).abs() < 1e-10,
+                        (classical / ratio - 1.0).abs() <= bound,
                         "{ratio}: {classical}"
                     );
                 }
             }
+            // n / m = sqrt(w): two cube roots of short products, and the root (12
+            // roundings); m >= 1 >= n in exact arithmetic, within their 8.
             let (m, n) = mn_exact(ratio).unwrap();
-            assert!((n / m - w.sqrt()).abs() < 1e-13 * (1.0 + n / m));
-            assert!(m >= 1.0 - 1e-15 && n <= 1.0 + 1e-15);
+            assert!((n / m - w.sqrt()).abs() <= gamma(12) * (n / m));
+            assert!(m >= 1.0 - gamma(8) && n <= 1.0 + gamma(8));
         }
         let (m1, n1) = mn_exact(1.0).unwrap();
-        assert!((m1 - 1.0).abs() < 1e-15 && (n1 - 1.0).abs() < 1e-15);
+        assert!((m1 - 1.0).abs() <= gamma(8) && (n1 - 1.0).abs() <= gamma(8));
         assert!(mn_exact(0.5).is_err());
         assert!(mn_exact(f64::NAN).is_err());
     }
@@ -402,6 +423,8 @@ mod tests {
             let (mt, nt) = table.mn(ratio).unwrap();
             worst = worst.max((mt / m - 1.0).abs()).max((nt / n - 1.0).abs());
         }
+        // The table's design bound: interpolation (cubic Hermite, truncation), not
+        // rounding, which is 1e3 times smaller.
         assert!(worst < 1e-12, "worst relative table error {worst}");
         // Beyond the table: exact.
         assert_eq!(table.mn(1e7).unwrap(), mn_exact(1e7).unwrap());

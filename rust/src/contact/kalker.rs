@@ -244,6 +244,7 @@ pub fn kalker_coefficients(a_over_b: f64, nu: f64) -> Result<[f64; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rounding::gamma;
 
     #[test]
     fn exact_at_every_node_and_nu() {
@@ -252,9 +253,11 @@ mod tests {
             for k in 0..N_NODES {
                 let c = kalker_coefficients(t.x[k].exp(), nu).unwrap();
                 for i in 0..3 {
+                    // At a node the spline is the node's value; ln(exp(x_k)) is within a
+                    // few ulps of x_k, which moves the cubic by |x C'| of as many ulps.
                     let want = t.values[i][j][k];
                     assert!(
-                        (c[i] - want).abs() < 1e-12 * want.abs(),
+                        (c[i] - want).abs() <= gamma(8) * want.abs(),
                         "C{i} nu={nu} node {k}"
                     );
                 }
@@ -264,11 +267,8 @@ mod tests {
         let c = kalker_coefficients(1.0, 0.25).unwrap();
         assert_eq!(c, [4.12, 3.67, 1.47]);
         let c = kalker_coefficients(10.0, 0.5).unwrap();
-        assert!(
-            (c[0] - 12.9).abs() < 1e-12
-                && (c[1] - 16.0).abs() < 1e-12
-                && (c[2] - 18.0).abs() < 1e-12
-        );
+        let node = |x: f64, want: f64| (x - want).abs() <= gamma(8) * want;
+        assert!(node(c[0], 12.9) && node(c[1], 16.0) && node(c[2], 18.0));
     }
 
     #[test]

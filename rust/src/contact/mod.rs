@@ -245,6 +245,7 @@ pub fn contact_patch(
 mod tests {
     use super::*;
     use crate::params::BogieParams;
+    use crate::rounding::gamma;
 
     #[test]
     fn default_contact_gives_the_default_adhesion_coefficients() {
@@ -294,12 +295,16 @@ mod tests {
         let m = ContactModel::new(1e4, 0.3, 2.1e11, 0.3, HertzMethod::Exact).unwrap();
         let m8 = ContactModel::new(8e4, 0.3, 2.1e11, 0.3, HertzMethod::Exact).unwrap();
         let (p1, p8) = (m.patch(0.45, 0.0).unwrap(), m8.patch(0.45, 0.0).unwrap());
-        assert!((p8.a / p1.a - 2.0).abs() < 1e-12 && (p8.b / p1.b - 2.0).abs() < 1e-12);
-        assert!((p8.f11 / p1.f11 - 4.0).abs() < 1e-12);
-        assert!((p8.f23 / p1.f23 - 8.0).abs() < 1e-12);
-        // Equal curvatures: a circle.
+        // The same ellipse shape (m, n and Kalker's coefficients bitwise), so only the
+        // size c = cbrt(...) differs: six roundings each, their ratio 13; f = G a b C twice
+        // that and three products, f23 (a b)^1.5 three times it.
+        let c_ratio = 2.0 * gamma(13);
+        assert!((p8.a / p1.a - 2.0).abs() <= c_ratio && (p8.b / p1.b - 2.0).abs() <= c_ratio);
+        assert!((p8.f11 / p1.f11 - 4.0).abs() <= 4.0 * gamma(2 * 13 + 6));
+        assert!((p8.f23 / p1.f23 - 8.0).abs() <= 8.0 * gamma(3 * 13 + 9));
+        // Equal curvatures: a circle (m = n = cbrt(2 E / pi), 1 to its eight roundings).
         let c = m.patch(0.3, 0.0).unwrap();
-        assert!((c.a - c.b).abs() < 1e-15 && (c.m - 1.0).abs() < 1e-15);
+        assert!((c.a - c.b).abs() <= gamma(2) * c.a && (c.m - 1.0).abs() <= gamma(8));
         // A wheel radius below the rail head radius turns the ellipse.
         let t = m.patch(0.2, 0.0).unwrap();
         assert!(t.b > t.a);
@@ -317,7 +322,13 @@ mod tests {
                 (a.f22, b.f22),
                 (a.f23, b.f23),
             ] {
-                assert!((x / y - 1.0).abs() < 1e-11, "{x} vs {y} at r = {r}");
+                // The fast patch's Hertz table is within its design bound TABLE_RTOL of
+                // the exact m and n (interpolation, tested in hertz); a and b carry it, the
+                // Kalker coefficients less (|d ln C / d ln(a/b)| < 1), f = G a b C three
+                // times, plus a few dozen roundings.
+                const TABLE_RTOL: f64 = 1e-12;
+                let bound = 4.0 * TABLE_RTOL + gamma(48);
+                assert!((x / y - 1.0).abs() <= bound, "{x} vs {y} at r = {r}");
             }
         }
     }

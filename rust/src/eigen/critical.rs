@@ -1643,10 +1643,22 @@ mod tests {
         let b0 = b.clone();
         let (pmin, pmax) = lu_solve(&mut a, &mut b, n, n);
         assert!(pmin > 0.0 && pmax >= pmin);
+        // Partial pivoting is backward stable: |b - A x| <= gamma(3n) |L| |U| |x|, with
+        // ||L| |U|| <= n 2^(n-1) ||A|| (the growth factor's bound), plus the residual's own
+        // n-term sums, gamma(n) |A| |x|.
+        let g = crate::rounding::gamma;
+        let amax = a0.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let growth = (n * (1 << (n - 1))) as f64 * amax;
+        let residual_bound = |x: &dyn Fn(usize) -> f64, r: usize| {
+            let xs: f64 = (0..n).map(x).map(f64::abs).sum();
+            let terms: f64 = (0..n).map(|t| (a0[r * n + t] * x(t)).abs()).sum();
+            g(3 * n) * growth * xs + g(n) * terms
+        };
         for r in 0..n {
             for c in 0..n {
                 let ax: f64 = (0..n).map(|t| a0[r * n + t] * b[t * n + c]).sum();
-                assert!((ax - b0[r * n + c]).abs() < 1e-12, "({r},{c})");
+                let bound = residual_bound(&|t| b[t * n + c], r);
+                assert!((ax - b0[r * n + c]).abs() <= bound, "({r},{c})");
             }
         }
         // One right-hand side (the fast polish's kernel step): the first column of B.
@@ -1655,7 +1667,10 @@ mod tests {
         assert!(lu_solve(&mut a1, &mut x, n, 1).0 > 0.0);
         for r in 0..n {
             let ax: f64 = (0..n).map(|t| a0[r * n + t] * x[t]).sum();
-            assert!((ax - b0[r * n]).abs() < 1e-12, "row {r}");
+            assert!(
+                (ax - b0[r * n]).abs() <= residual_bound(&|t| x[t], r),
+                "row {r}"
+            );
         }
         let mut sing = vec![1.0, 2.0, 2.0, 4.0];
         let mut rhs = vec![1.0, 0.0, 0.0, 1.0];

@@ -1541,6 +1541,8 @@ fn eigenvalues_with(
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::rounding::{gamma, EPS};
+    use num_complex::Complex64;
 
     /// A reproducible stream of uniform numbers in [-1, 1) (a 64-bit LCG).
     pub(crate) fn uniform(seed: u64) -> impl FnMut() -> f64 {
@@ -1812,17 +1814,39 @@ pub(crate) mod tests {
                     a[r * 16] = 0.0;
                 }
             }
-            let norm = a.iter().map(|x| x.abs()).fold(0.0, f64::max);
+            // mu is an exact eigenvalue of H + E (||E|| within n^2 EPS ||H||), the null
+            // vector's solve on H - mu adds n EPS: ||(H - mu) z|| <= (n^2 + n) EPS ||H|| ||z||.
+            // Mapped back, x = T z with H = T^-1 A T (the reduction's own error is of the
+            // same size): the residual is within that times cond(T) twice (||T|| and ||z||
+            // <= ||T^-1|| ||x||, and ||H|| <= cond(T) ||A||), plus the 16-term rows'
+            // gamma(16) |A| |x|.
+            let fro = a.iter().map(|x| x * x).sum::<f64>().sqrt();
             let mut h = a.clone();
             let mut form = EliminationForm::default();
             let ev = eigenvalues_kept(&mut h, &mut form).unwrap();
+            let t = nalgebra::DMatrix::<f64>::from_fn(16, 16, |i, j| {
+                // T e_j, as null_vector maps its solution back
+                let mut x = [0.0; 16];
+                x[j] = 1.0;
+                for m in (1..15).rev() {
+                    let xm = x[m];
+                    for r in m + 1..16 {
+                        x[r] += form.h[r * 16 + m - 1] * xm;
+                    }
+                    x.swap(m, usize::from(form.swaps[m]));
+                }
+                x[i]
+            });
+            let cond = t.norm() * t.clone().try_inverse().unwrap().norm();
             for mu in ev.iter().filter(|z| z.im == 0.0) {
                 let x = form.null_vector(mu.re).expect("a finite null vector");
-                let xn = x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+                let x2 = x.iter().map(|v| v * v).sum::<f64>().sqrt();
                 for i in 0..16 {
                     let ax: f64 = (0..16).map(|j| a[i * 16 + j] * x[j]).sum();
+                    let terms: f64 = (0..16).map(|j| (a[i * 16 + j] * x[j]).abs()).sum();
                     let r = (ax - mu.re * x[i]).abs();
-                    assert!(r <= 1e-10 * norm * xn, "case {case}: residual {r} at {mu}");
+                    let bound = (256.0 + 16.0) * EPS * fro * x2 * cond * cond + gamma(16) * terms;
+                    assert!(r <= bound, "case {case}: residual {r} at {mu}");
                 }
                 checked += 1;
             }
@@ -1844,12 +1868,19 @@ pub(crate) mod tests {
                     }
                 }
                 let (mut x, mut y) = (a.clone(), a.clone());
-                let mut want = eigenvalues_in_place(&mut x, n).unwrap();
-                let mut got = eigenvalues_in_place_elimination(&mut y, n).unwrap();
-                crate::eigen::sort_eigenvalues(&mut want);
-                crate::eigen::sort_eigenvalues(&mut got);
-                for (w, g) in want.iter().zip(&got) {
-                    assert!((w - g).norm() < 1e-10, "n = {n}: {w} vs {g}");
+                let want = eigenvalues_in_place(&mut x, n).unwrap();
+                let got = eigenvalues_in_place_elimination(&mut y, n).unwrap();
+                assert_eq!(want.len(), got.len());
+                // Each eigenvalue of the elimination route is an exact one of a matrix
+                // within the backward error (n^2 EPS ||A||, Wilkinson's bound for the
+                // reduction and the sweeps; the pivoting keeps the multipliers <= 1):
+                // sigma_min(A - z I) within it plus the SVD's n EPS ||A||.
+                let m = nalgebra::DMatrix::from_row_slice(n, n, &a).map(Complex64::from);
+                let norm = m.norm();
+                for g in &got {
+                    let shifted = &m - nalgebra::DMatrix::<Complex64>::identity(n, n) * *g;
+                    let smin = shifted.svd(false, false).singular_values.min();
+                    assert!(smin <= (n * n + n) as f64 * EPS * norm, "n = {n}: {g}");
                 }
             }
         }
@@ -1873,6 +1904,12 @@ pub(crate) mod tests {
         }
         let trace_h: f64 = (0..n).map(|i| a[i * n + i]).sum();
         let fro_h: f64 = a.iter().map(|x| x * x).sum::<f64>().sqrt();
-        assert!((trace - trace_h).abs() < 1e-12 && (fro - fro_h).abs() < 1e-12);
+        // An orthogonal similarity of A + E, ||E||_F within n^2 EPS ||A||_F: the trace
+        // moves by at most n ||E|| (and the sums' gamma(n)), the norm by ||E||_F (and the
+        // sum of squares' gamma(n^2 + 1)).
+        let e = (n * n) as f64 * EPS * fro;
+        let diag: f64 = (0..n).map(|i| a[i * n + i].abs()).sum();
+        assert!((trace - trace_h).abs() <= n as f64 * e + 2.0 * gamma(n) * (diag + trace.abs()));
+        assert!((fro - fro_h).abs() <= e + 2.0 * gamma(n * n + 1) * fro);
     }
 }

@@ -79,15 +79,32 @@ pub fn eigenvalues8(m: &crate::model::Mat8) -> Result<[Complex64; 8]> {
 mod tests {
     use super::*;
     use crate::error::BogieError;
+    use crate::rounding::{gamma, EPS};
     use nalgebra::{DMatrix, Matrix3};
+
+    /// The backward error of the balanced QR iteration on an n x n matrix, `n^2 EPS`
+    /// (Wilkinson's `p(n)` for the reduction and the sweeps), plus the SVD's own `n EPS`
+    /// when it is checked through `sigma_min(M - z I)`: a computed eigenvalue z is an
+    /// exact one of `M + E`, so `sigma_min(M - z I) <= ||E||`.
+    fn backward(n: usize) -> f64 {
+        (n * n + n) as f64 * EPS
+    }
 
     #[test]
     fn companion_matrix_roots() {
         // x^3 - 6x^2 + 11x - 6 = (x-1)(x-2)(x-3)
         let m = Matrix3::new(6.0, -11.0, 6.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
         let ev = eigenvalues(&m).unwrap();
+        // First order: a backward error E moves the root r by y^T E x / y^T x, with the
+        // companion matrix's x = (r^2, r, 1) and y = (1, r - s1, s2 s3)-like left vectors;
+        // |y^T x| = |p'(r)| and ||x|| ||y|| <= (1 + r^2 + r^4)^(1/2) (1 + 6^2 + 11^2 +
+        // 6^2)^(1/2) bound the condition number: kappa(r) <= that / |p'(r)|.
+        let norm = m.norm();
         for (z, want) in ev.iter().zip([3.0, 2.0, 1.0]) {
-            assert!((z.re - want).abs() < 1e-12 && z.im.abs() < 1e-12, "{z}");
+            let dp = (3.0 * want * want - 12.0 * want + 11.0_f64).abs();
+            let kappa = (1.0 + want * want + want.powi(4)).sqrt() * 194.0_f64.sqrt() / dp;
+            let bound = backward(3) * norm * kappa;
+            assert!((z.re - want).abs() <= bound && z.im.abs() <= bound, "{z}");
         }
     }
 
@@ -95,8 +112,10 @@ mod tests {
     fn rotation_gives_a_conjugate_pair_sorted_positive_first() {
         let m = nalgebra::Matrix2::new(-0.5, 2.0, -2.0, -0.5);
         let ev = eigenvalues(&m).unwrap();
-        assert!((ev[0] - Complex64::new(-0.5, 2.0)).norm() < 1e-14);
-        assert!((ev[1] - Complex64::new(-0.5, -2.0)).norm() < 1e-14);
+        // A normal matrix: condition number 1, so within the backward error.
+        let bound = backward(2) * m.norm();
+        assert!((ev[0] - Complex64::new(-0.5, 2.0)).norm() <= bound);
+        assert!((ev[1] - Complex64::new(-0.5, -2.0)).norm() <= bound);
     }
 
     #[test]
@@ -120,8 +139,12 @@ mod tests {
         assert!(nalgebra::Schur::try_new(m.clone(), f64::EPSILON, 10_000).is_none());
         // Ours converges (exceptional shifts): the eigenvalues are the 8th roots of unity.
         let ev = eigenvalues(&m).unwrap();
+        // Orthogonal, so normal: each eigenvalue within the backward error of the iteration,
+        // which here runs up to its cap of sweeps (each adding n EPS ||M||).
+        let sweeps = crate::eigen::hqr::max_iterations_per_eigenvalue(n) * n;
         for z in ev {
-            assert!((z.norm() - 1.0).abs() < 1e-10, "{z}");
+            let bound = (sweeps * n) as f64 * EPS * m.norm();
+            assert!((z.norm() - 1.0).abs() <= bound, "{z}");
         }
     }
 
@@ -133,11 +156,16 @@ mod tests {
         let bmax = b.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         assert!(bmax < 1e3, "balanced matrix still badly scaled: {b:?}");
         let ea = eigenvalues(&m).unwrap();
-        let char_poly = |z: Complex64| {
-            (m.map(Complex64::from) - nalgebra::Matrix3::identity() * z).determinant()
-        };
+        // In the balanced matrix (row-major b) each z is an exact eigenvalue of B + E,
+        // ||E|| <= backward ||B||: sigma_min(B - z I) <= that.
+        let bm = nalgebra::Matrix3::from_row_slice(&b).map(Complex64::from);
         for z in ea {
-            assert!(char_poly(z).norm() < 1e-8, "{z}");
+            let smin = (bm - nalgebra::Matrix3::identity() * z)
+                .svd(false, false)
+                .singular_values
+                .min();
+            let norm = nalgebra::Matrix3::from_row_slice(&b).norm();
+            assert!(smin <= backward(3) * norm, "{z}: {smin}");
         }
     }
 
@@ -153,15 +181,18 @@ mod tests {
         for _ in 0..200 {
             let m = crate::model::Mat8::from_fn(|_, _| next());
             let ev = eigenvalues8(&m).unwrap();
+            // The trace of M + E: off by trace(E) <= n ||E||, and the sum's gamma(n).
             let trace: f64 = ev.iter().map(|z| z.re).sum();
-            assert!((trace - m.trace()).abs() < 1e-10);
+            let sum_abs: f64 = ev.iter().map(|z| z.re.abs()).sum();
+            let bound = 8.0 * backward(8) * m.norm() + gamma(8) * sum_abs;
+            assert!((trace - m.trace()).abs() <= bound);
             let mc = m.map(Complex64::from);
             for z in ev {
                 let smin = (mc - nalgebra::SMatrix::<Complex64, 8, 8>::identity() * z)
                     .svd(false, false)
                     .singular_values
                     .min();
-                assert!(smin < 1e-11 * m.norm(), "sigma_min = {smin} for {z}");
+                assert!(smin <= backward(8) * m.norm(), "sigma_min = {smin} for {z}");
             }
         }
     }

@@ -90,13 +90,15 @@ mod tests {
             for lambda in eigenvalues8(&a).unwrap() {
                 let x = eigenvector(&a, lambda).unwrap();
                 let r = (a.map(Complex64::from) * x - x * lambda).norm();
-                assert!(
-                    r < 1e-9 * a.amax(),
-                    "residual {r} at V={v}, lambda={lambda}"
-                );
-                // State-space structure: velocities are lambda times positions.
+                // lambda is an exact eigenvalue of A + E (balanced QR: ||E|| within n^2
+                // EPS of the matrix), and the inverse iteration's solve adds n EPS: the
+                // residual is within (n^2 + n) EPS ||A|| ||x||, twice for the two steps.
+                let bound = 2.0 * (64.0 + 8.0) * crate::rounding::EPS * a.norm() * x.norm();
+                assert!(r <= bound, "residual {r} at V={v}, lambda={lambda}");
+                // State-space structure: velocities are lambda times positions, the first
+                // four rows of that residual.
                 for i in 0..4 {
-                    assert!((x[i + 4] - x[i] * lambda).norm() < 1e-8 * (1.0 + lambda.norm()));
+                    assert!((x[i + 4] - x[i] * lambda).norm() <= bound);
                 }
             }
         }

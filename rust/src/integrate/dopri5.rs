@@ -246,21 +246,39 @@ mod tests {
 
     #[test]
     fn tableau_is_consistent() {
+        use crate::rounding::within;
         // Row sums equal c; b sums to 1; the embedded weights also sum to 1 (e sums to 0).
-        assert!((A21 - C2).abs() < 1e-16);
-        assert!((A31 + A32 - C3).abs() < 1e-15);
-        assert!((A41 + A42 + A43 - C4).abs() < 1e-14);
-        assert!((A51 + A52 + A53 + A54 - C5).abs() < 1e-14);
-        assert!((A61 + A62 + A63 + A64 + A65 - 1.0).abs() < 1e-14);
-        assert!((B1 + B3 + B4 + B5 + B6 - 1.0).abs() < 1e-15);
-        assert!((E1 + E3 + E4 + E5 + E6 + E7).abs() < 1e-16);
-        // Fifth-order conditions sum b_i c_i^(q-1) = 1/q.
+        // Each coefficient is a rational rounded once, the sum of k of them k - 1 more
+        // roundings and c one: within gamma(k + 1) of the terms' magnitudes.
+        let sum_abs = |t: &[f64]| t.iter().map(|x| x.abs()).sum::<f64>();
+        let rows: [(&[f64], f64); 7] = [
+            (&[A21], C2),
+            (&[A31, A32], C3),
+            (&[A41, A42, A43], C4),
+            (&[A51, A52, A53, A54], C5),
+            (&[A61, A62, A63, A64, A65], 1.0),
+            (&[B1, B3, B4, B5, B6], 1.0),
+            (&[E1, E3, E4, E5, E6, E7], 0.0),
+        ];
+        for (terms, want) in rows {
+            let sum: f64 = terms.iter().sum();
+            let k = terms.len() + 1;
+            assert!(
+                within(sum, want, k, sum_abs(terms) + want.abs()),
+                "{terms:?}"
+            );
+        }
+        // Fifth-order conditions sum b_i c_i^(q-1) = 1/q: each term q + 1 roundings (the
+        // coefficients, the power, the product), the sum five more.
         let c = [0.0, C2, C3, C4, C5, 1.0];
         let b = [B1, 0.0, B3, B4, B5, B6];
         for q in 1..=5 {
-            let s: f64 = (0..6).map(|i| b[i] * c[i].powi(q - 1)).sum();
+            let terms: Vec<f64> = (0..6).map(|i| b[i] * c[i].powi(q - 1)).collect();
+            let s: f64 = terms.iter().sum();
+            let k = q as usize + 1 + 5 + 1;
+            let want = 1.0 / q as f64;
             assert!(
-                (s - 1.0 / q as f64).abs() < 1e-14,
+                within(s, want, k, sum_abs(&terms) + want),
                 "order condition q = {q}"
             );
         }
@@ -290,9 +308,12 @@ mod tests {
                     .zip(&exact)
                     .map(|(y, e)| (y - e).amax())
                     .fold(0.0, f64::max);
-                // Global error of a few hundred times the local tolerance over 3 s.
+                // Truncation, not rounding: each accepted step's local error is held below
+                // rtol of the state (atol is far below it here), so the global error is at
+                // most rtol per accepted step (errors carried along by the stable or
+                // slowly growing response, which `scale` follows).
                 assert!(
-                    worst < 300.0 * rtol * scale,
+                    worst <= stats.accepted as f64 * rtol * scale,
                     "V={v} rtol={rtol}: {worst} vs {scale}"
                 );
                 assert!(stats.accepted > 0 && stats.evaluations > 6 * stats.accepted);

@@ -156,10 +156,24 @@ mod tests {
             x0[2 * b] = 1.0;
         }
         let ys = analytic(&a, x0, 0.01, 1000).unwrap();
+        // x_k = E^k x0, E = expm(A dt) with ||A dt|| < 5.37 (no squaring): E within
+        // (13 + n) EPS of its norm (the [13/13] Pade sum and solve), each product one
+        // gamma(n) more, carried along by ||E^m|| <= the largest power's norm; the closed
+        // form's exp, cos, sin and products within gamma(10).
+        let e = (a * 0.01).exp();
+        let mut power = Mat8::identity();
+        let mut largest = 1.0_f64;
+        for _ in 0..1000 {
+            power = e * power;
+            largest = largest.max(power.abs().row_sum().max());
+        }
+        let g = crate::rounding::gamma;
+        let per_step = (21.0 * f64::EPSILON + g(8)) * largest * largest;
         for (k, y) in ys.iter().enumerate().step_by(97) {
             for b in 0..4 {
                 let want = closed_form(b, k as f64 * 0.01);
-                assert!((y[2 * b] - want).abs() < 1e-12, "block {b}, step {k}");
+                let bound = k as f64 * per_step + g(10);
+                assert!((y[2 * b] - want).abs() <= bound, "block {b}, step {k}");
             }
         }
     }
