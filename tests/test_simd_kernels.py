@@ -59,7 +59,15 @@ RESULTS = ("map", "simplified", "kalker", "single", "bounds", "lam")
 
 
 def cpu_has_avx2() -> bool:
-    """Whether this x86-64 processor has AVX2, as NumPy's dispatcher detected it."""
+    """Whether this processor has AVX2: the kernel's flags on Linux (independent of any
+    setting that narrows NumPy's own dispatch), else NumPy's run-time detection."""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            flags = next((ln for ln in fh if ln.startswith("flags")), "")
+        if flags:
+            return "avx2" in flags.split()
+    except OSError:  # not Linux
+        pass
     try:
         from numpy._core._multiarray_umath import __cpu_features__
     except ImportError:  # pragma: no cover - other NumPy layouts
