@@ -13,12 +13,12 @@ lint:
 	cargo fmt --all -- --check
 	cargo clippy --all-targets -- -D warnings
 	cargo clippy --features python -- -D warnings
-	ruff check python tests benches scripts docs
-	ruff format --check python tests benches scripts docs
+	ruff check python tests benches scripts docs/*.py
+	ruff format --check python tests benches scripts docs/*.py
 
 fmt:
 	cargo fmt --all
-	ruff format python tests benches scripts docs
+	ruff format python tests benches scripts docs/*.py
 
 bench: install
 	python3 benches/bench_core.py
