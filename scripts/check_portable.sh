@@ -40,10 +40,28 @@ for f in "${files[@]}"; do
     [[ -f "$f" ]] || { echo "check_portable.sh: missing $f" >&2; exit 2; }
 done
 
-echo "== OPENBLAS_CORETYPE=Haswell (Rust kernels as detected) =="
-env -u BOGIE_RS_PORTABLE OPENBLAS_CORETYPE=Haswell \
+# Where the machine itself sets OPENBLAS_CORETYPE (some processors need it: older OpenBLAS
+# builds crash or compute wrongly with the kernels they would pick), that setting stands and
+# the first run uses it; elsewhere the first run forces the Haswell kernels, which need AVX2
+# and FMA.
+if [[ -n "${OPENBLAS_CORETYPE:-}" ]]; then
+    coretype=$OPENBLAS_CORETYPE
+    echo "== OPENBLAS_CORETYPE=$coretype, as set by this machine (Rust kernels as detected) =="
+elif grep -qw avx2 /proc/cpuinfo 2>/dev/null && grep -qw fma /proc/cpuinfo 2>/dev/null; then
+    coretype=Haswell
+    echo "== OPENBLAS_CORETYPE=Haswell (Rust kernels as detected) =="
+else
+    echo "check_portable.sh: this processor has no AVX2 and FMA, so OpenBLAS's Haswell" \
+        "kernels cannot run here" >&2
+    exit 2
+fi
+env -u BOGIE_RS_PORTABLE OPENBLAS_CORETYPE="$coretype" \
     "$python" -m pytest -q -p no:cacheprovider "${files[@]}" "$@"
 
 echo "== BOGIE_RS_PORTABLE=1 (Rust portable loops, OpenBLAS as detected) =="
-env -u OPENBLAS_CORETYPE BOGIE_RS_PORTABLE=1 \
-    "$python" -m pytest -q -p no:cacheprovider "${files[@]}" "$@"
+# The Rust tests too: where the crate is already built (after the README's test command)
+# this costs about a second.
+if command -v cargo >/dev/null 2>&1; then
+    BOGIE_RS_PORTABLE=1 cargo test --release -q
+fi
+BOGIE_RS_PORTABLE=1 "$python" -m pytest -q -p no:cacheprovider "${files[@]}" "$@"
