@@ -170,6 +170,27 @@ def footer(kind: str, fields: Mapping[str, str], p: BogieParams) -> str:
     return f"{_FOOTER_PREFIX}{kind} format {FORMAT_VERSION}; " + "; ".join(items)
 
 
+def write_csv(
+    path: Path,
+    data: np.ndarray,
+    header: str,
+    kind: str,
+    fields: Mapping[str, str],
+    p: BogieParams,
+) -> None:
+    """Write ``data`` as CSV: the column names, the rows with 17 significant digits (every
+    float64 exactly) and the metadata line of :func:`footer` last."""
+    np.savetxt(
+        path,
+        data,
+        delimiter=",",
+        header=header,
+        footer=footer(kind, fields, p),
+        comments="",
+        fmt="%.17g",
+    )
+
+
 def read_footer(path: Path, kind: str, what: str, header: str) -> dict[str, str]:
     """The metadata fields of a CSV file (``params`` left encoded), checked.
 

@@ -354,16 +354,7 @@ class StabilityMap(_display.Displayed):
                 "contact": self.contact,
                 "hertz": self.hertz,
             }
-            footer = _files.footer("StabilityMap", meta, self.params)
-            np.savetxt(
-                path,
-                data,
-                delimiter=",",
-                header=header,
-                footer=footer,
-                comments="",
-                fmt="%.17g",
-            )
+            _files.write_csv(path, data, header, "StabilityMap", meta, self.params)
         else:
             raise ValueError(f"unknown map file type {path.suffix!r}: use .npz or .csv")
 

@@ -175,16 +175,7 @@ class Simulation(_display.Displayed):
             }
             if stats is not None:
                 meta["stats"] = ":".join(map(str, stats))
-            footer = _files.footer("Simulation", meta, self.params)
-            np.savetxt(
-                path,
-                data,
-                delimiter=",",
-                header=header,
-                footer=footer,
-                comments="",
-                fmt="%.17g",
-            )
+            _files.write_csv(path, data, header, "Simulation", meta, self.params)
         elif path.suffix == ".npz":
             extra: dict[str, Any] = {}
             if stats is not None:
