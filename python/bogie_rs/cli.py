@@ -136,10 +136,16 @@ def _print_header(args: argparse.Namespace, what: str, *, nonlinear: bool = Fals
     contact law, and where the parameters came from (file, --set overrides)."""
     law = _law_text(args.contact, args.hertz, nonlinear=nonlinear)
     print(f"bogie_rs {__version__}: {what}, {law}")
-    print(
-        f"parameters: {args.params or 'built-in default set'}"
-        + (f", with {' '.join(args.set)}" if args.set else "")
-    )
+    print(f"parameters: {_source(args, 'built-in default set')}")
+
+
+def _source(args: argparse.Namespace, default: str = "the built-in default set") -> str:
+    """Where a command's parameters came from: the ``--params`` file or ``default``, and
+    the ``--set`` overrides as typed."""
+    source = args.params or default
+    if args.set:
+        source += f", with {' '.join(args.set)}"
+    return source
 
 
 # --------------------------------------------------------------------------- input helpers
@@ -456,10 +462,8 @@ def _cmd_params(args: argparse.Namespace) -> int:
     if args.default and (args.params or args.set):
         raise ValueError("--default prints the built-in set: it excludes --params and --set")
     p = _params(args)
-    source = args.params or "the built-in default set"
-    if args.set:
-        source += f", with {' '.join(args.set)}"
-    sys.stdout.write(p.to_toml(header=f"bogie_rs parameter set, from {source} (SI units)"))
+    header = f"bogie_rs parameter set, from {_source(args)} (SI units)"
+    sys.stdout.write(p.to_toml(header=header))
     return 0
 
 
@@ -525,16 +529,13 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     from .paper import write_paper_report
 
     p = _params(args)
-    source = args.params or "the built-in default set"
-    if args.set:
-        source += f", with {' '.join(args.set)}"
     report = write_paper_report(
         args.out,
         p,
         quick=args.quick,
         formats=[f for f in args.format.split(",") if f.strip()],
         progress=True,
-        source=source,
+        source=_source(args),
     )
     print(f"written {report} and {report.with_suffix('.html')}")
     return 0
