@@ -20,6 +20,7 @@
 //! The numerics are free of Python; the `python` feature adds the PyO3 bindings.
 
 pub mod contact;
+pub mod continuation;
 pub mod dual;
 pub mod eigen;
 pub mod error;
@@ -28,6 +29,7 @@ pub mod integrate;
 pub mod linalg;
 pub mod model;
 pub mod nonlinear;
+pub mod orbit;
 pub mod params;
 pub mod roots;
 pub mod sensitivity;

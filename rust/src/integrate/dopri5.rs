@@ -158,7 +158,7 @@ fn signs<const N: usize>(g: &impl Fn(&State) -> [f64; N], x: &State) -> [bool; N
 /// The crossing of switching function `j` on `(0, 1]` of a step's dense output `dense`,
 /// where its sign at 0 is `before` and at 1 is not: the end `theta` of a bracket no wider
 /// than `tol` (in units of the step) on the side past the crossing.
-fn locate<const N: usize>(
+pub(crate) fn locate<const N: usize>(
     g: &impl Fn(&State) -> [f64; N],
     dense: &impl Fn(f64) -> State,
     j: usize,

@@ -7,6 +7,7 @@
 mod convert;
 mod errors;
 mod flange;
+mod orbit;
 mod simulation;
 
 use numpy::ndarray::{Array1, Array2};
@@ -460,6 +461,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     flange::register(m)?;
     simulation::register(m)?;
+    orbit::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("MAX_SAMPLES", integrate::MAX_SAMPLES)?;
     m.add_function(wrap_pyfunction!(param_table, m)?)?;

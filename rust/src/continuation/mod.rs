@@ -1,0 +1,477 @@
+//! Bifurcation diagrams of hunting: pseudo-arclength continuation of periodic orbits in
+//! the speed, from each Hopf point of the linearised model.
+//!
+//! A branch starts from three small orbits at the Hopf point ([`start`]) and is followed
+//! by secant predictor and pseudo-arclength corrector on the shooting equations of
+//! [`crate::orbit`] in the unknowns `u = [X_0, ..., X_{m-1}, T, V]`, in the weighted norm
+//! `|u|_w` with the weights of [`weights`] (1 per mm of displacement, per
+//! `omega mm/s` of velocity, per 2 % of the period, per m/s of speed). The corrector runs
+//! chord iterations on the derivatives at the last point (refreshed when they contract
+//! slowly). The step `ds` is set so that the correction (the distance between the
+//! predicted and the corrected point, which grows with the branch's curvature times the
+//! step) is about 5 % of the step, changing by at most a factor 2 a step, and halved after
+//! a corrector that needed 10 or more iterations; a step is refused and halved when its corrector
+//! fails, when the new secant turns by more than about 25 degrees from the last one (so
+//! that the branch is not left for another sheet at a fold: a branch that folds several
+//! times within a fraction of a m/s is followed fold by fold) or when the correction is
+//! larger than half the step. A step that must be halved below `ds_min` ends the
+//! continuation with [`BogieError::NoConvergence`] naming the step, the speed and the
+//! reason.
+//!
+//! A branch ends when the speed leaves the range, when the orbit's lateral displacement
+//! passes `max_lateral`, when its amplitude returns below the start amplitude (the branch
+//! joins the straight running again) or after `max_points` points.
+
+pub mod special;
+pub mod start;
+
+use crate::contact::creep_law::CreepLaw;
+use crate::contact::law::{state_matrices_for, ContactLaw};
+use crate::error::{BogieError, Result};
+use crate::hopf::stability_analysis;
+use crate::nonlinear::NonlinearModel;
+use crate::orbit::{Closing, Orbit, OrbitOptions, Shooting};
+pub use special::{SpecialKind, SpecialPoint};
+pub use start::HopfType;
+
+/// The step (weighted norm) below which a sharp turn of the secant is taken as a corner of
+/// the branch: where an orbit starts to graze the exact dead band of the flange the branch
+/// has a corner (its derivative jumps), which no step is small enough to round off.
+const CORNER_STEP: f64 = 1e-3;
+
+/// The correction (distance of the corrected point from the predicted one) aimed at, as a
+/// fraction of the step.
+const CORRECTION_TARGET: f64 = 0.05;
+
+/// A fold must turn the speed by more than this many times the solver's tolerance on both
+/// sides.
+const FOLD_RESOLUTION: f64 = 100.0;
+
+/// A corrector that needed this many (chord) iterations halves the step.
+const SHRINK_ITERATIONS: usize = 10;
+
+/// Options of a continuation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuationOptions {
+    /// How each orbit is discretised and solved.
+    pub orbit: OrbitOptions,
+    /// The amplitude `y_f(0)` of the first orbit of a branch, m.
+    pub start_amplitude: f64,
+    /// The first step, in the weighted norm.
+    pub ds: f64,
+    /// The smallest step before the continuation fails.
+    pub ds_min: f64,
+    /// The largest step.
+    pub ds_max: f64,
+    /// Cap on the points of a branch.
+    pub max_points: usize,
+    /// A branch ends where the orbit's largest lateral displacement passes this, m.
+    pub max_lateral: f64,
+}
+
+impl Default for ContinuationOptions {
+    fn default() -> Self {
+        ContinuationOptions {
+            orbit: OrbitOptions::default(),
+            start_amplitude: 1e-6,
+            ds: 0.05,
+            ds_min: 1e-6,
+            ds_max: 2.0,
+            max_points: 400,
+            max_lateral: 0.05,
+        }
+    }
+}
+
+impl ContinuationOptions {
+    /// Checks the options.
+    pub fn check(&self) -> Result<()> {
+        self.orbit.check()?;
+        let positive = |name: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(BogieError::argument(
+                    name,
+                    v,
+                    &format!("finite and > 0{unit}"),
+                ))
+            }
+        };
+        positive("start_amplitude", self.start_amplitude, " (m)")?;
+        positive("ds", self.ds, "")?;
+        positive("ds_min", self.ds_min, "")?;
+        positive("ds_max", self.ds_max, "")?;
+        positive("max_lateral", self.max_lateral, " (m)")?;
+        if !(self.ds_min <= self.ds && self.ds <= self.ds_max) {
+            return Err(BogieError::argument(
+                "ds",
+                self.ds,
+                &format!(
+                    "between ds_min = {} and ds_max = {}",
+                    self.ds_min, self.ds_max
+                ),
+            ));
+        }
+        if self.start_amplitude * 4.0 >= self.max_lateral {
+            return Err(BogieError::argument(
+                "start_amplitude",
+                self.start_amplitude,
+                &format!("below max_lateral / 4 = {} m", self.max_lateral / 4.0),
+            ));
+        }
+        if self.max_points < 4 || self.max_points > 100_000 {
+            return Err(BogieError::argument(
+                "max_points",
+                self.max_points,
+                "an integer in 4..=100000",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A point of a diagram: an orbit and its branch.
+#[derive(Debug, Clone)]
+pub struct DiagramPoint {
+    /// The orbit.
+    pub orbit: Orbit,
+    /// The branch, 0, 1, ... in the order followed.
+    pub branch: usize,
+}
+
+/// A branch's start and end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BranchInfo {
+    /// The Hopf point's speed from the linearised model, m/s.
+    pub linear_speed: f64,
+    /// The speed extrapolated from the small orbits, m/s.
+    pub hopf_speed: f64,
+    /// The direction at the Hopf point.
+    pub hopf_type: HopfType,
+    /// Why the branch ended.
+    pub end: String,
+}
+
+/// A bifurcation diagram.
+#[derive(Debug, Clone)]
+pub struct Diagram {
+    /// The points of every branch, branch after branch, each in the order followed.
+    pub points: Vec<DiagramPoint>,
+    /// The special points.
+    pub special: Vec<SpecialPoint>,
+    /// The branches.
+    pub branches: Vec<BranchInfo>,
+    /// The Hopf speeds of the linearised model in the range, m/s.
+    pub hopf_speeds: Vec<f64>,
+    /// The linear critical speed (NaN if stable over the range), m/s.
+    pub linear_speed: f64,
+    /// The speed range, m/s.
+    pub v_range: (f64, f64),
+}
+
+/// The nonlinear critical speed read from a diagram.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonlinearSpeed {
+    /// The lowest speed with a stable periodic orbit, m/s.
+    pub speed: f64,
+    /// The diagram point nearest to it.
+    pub row: usize,
+    /// The peak `|y_f|` there, m.
+    pub amplitude: f64,
+    /// The frequency there, Hz.
+    pub frequency: f64,
+}
+
+impl Diagram {
+    /// The nonlinear critical speed: the lowest speed of a stable orbit, where a fold next
+    /// to a stable point gives its (interpolated) speed, and a Hopf point whose first orbit
+    /// is stable its own. `None` if no orbit in the diagram is stable.
+    pub fn nonlinear_critical_speed(&self) -> Option<NonlinearSpeed> {
+        let mut best: Option<NonlinearSpeed> = None;
+        let mut consider = |speed: f64, row: usize, amplitude: f64| {
+            let o = &self.points[row].orbit;
+            if best.is_none_or(|b| speed < b.speed) {
+                best = Some(NonlinearSpeed {
+                    speed,
+                    row,
+                    amplitude,
+                    frequency: 1.0 / o.period,
+                });
+            }
+        };
+        for (i, p) in self.points.iter().enumerate() {
+            if p.orbit.multipliers.stable() {
+                consider(p.orbit.speed, i, p.orbit.peaks[0]);
+            }
+        }
+        for s in &self.special {
+            let stable_next = |r: usize| {
+                self.points
+                    .get(r)
+                    .is_some_and(|p| p.branch == s.branch && p.orbit.multipliers.stable())
+            };
+            let near_stable = stable_next(s.row)
+                || stable_next(s.row + 1)
+                || (s.row > 0 && stable_next(s.row - 1));
+            match s.kind {
+                SpecialKind::Fold | SpecialKind::Hopf if near_stable => {
+                    consider(s.speed, s.row, s.amplitude)
+                }
+                _ => {}
+            }
+        }
+        best
+    }
+}
+
+/// The weights of the norm of the unknowns (module docs), for `m` segments, an orbit of
+/// period `period` (s).
+pub fn weights(m: usize, period: f64) -> Vec<f64> {
+    let omega = 2.0 * std::f64::consts::PI / period;
+    let share = 1.0 / (m as f64).sqrt();
+    let mut w = Vec::with_capacity(8 * m + 2);
+    for _ in 0..m {
+        for i in 0..8 {
+            w.push(share * if i < 4 { 1e3 } else { 1e3 / omega });
+        }
+    }
+    w.push(1.0 / (0.02 * period));
+    w.push(1.0);
+    w
+}
+
+fn norm(d: &[f64], w: &[f64]) -> f64 {
+    d.iter()
+        .zip(w)
+        .map(|(x, w)| (x * w).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn difference(a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x - y).collect()
+}
+
+/// Whether the model bounds the amplitude of hunting: a saturating creep law or a flange.
+pub fn bounds_hunting(model: &NonlinearModel) -> bool {
+    model.params().flange_stiffness > 0.0 || model.law().creep_law != CreepLaw::Linear
+}
+
+/// One branch from three start orbits: the points and why it ended.
+fn follow(
+    shooting: &Shooting<'_>,
+    seeds: Vec<Orbit>,
+    v_range: (f64, f64),
+    opts: &ContinuationOptions,
+    check: &dyn Fn() -> Result<()>,
+) -> Result<(Vec<Orbit>, String)> {
+    let m = shooting.options().segments;
+    let w = weights(m, seeds[0].period);
+    let mut shooting = shooting.with_mesh(shooting.adapted_mesh(&seeds[seeds.len() - 1])?);
+    let mut orbits = seeds;
+    let mut ds = opts.ds;
+    while orbits.len() < opts.max_points {
+        check()?;
+        let cur = orbits[orbits.len() - 1].unknowns();
+        let prev = orbits[orbits.len() - 2].unknowns();
+        let secant = difference(&cur, &prev);
+        let length = norm(&secant, &w);
+        let direction: Vec<f64> = secant.iter().map(|x| x / length).collect();
+        let accepted = loop {
+            let predicted: Vec<f64> = cur
+                .iter()
+                .zip(&direction)
+                .map(|(u, d)| u + ds * d)
+                .collect();
+            let closing = Closing::Arclength {
+                direction: direction.clone(),
+                predicted: predicted.clone(),
+                weights: w.clone(),
+            };
+            let near = &orbits[orbits.len() - 1].jacobian;
+            let reason = match shooting.solve(&predicted, &closing, Some(near), check) {
+                Ok(orbit) => {
+                    let new = orbit.unknowns();
+                    let step = difference(&new, &cur);
+                    let turn: f64 = step
+                        .iter()
+                        .zip(&direction)
+                        .zip(&w)
+                        .map(|((s, d), w)| s * d * w * w)
+                        .sum::<f64>()
+                        / norm(&step, &w).max(f64::MIN_POSITIVE);
+                    let correction = norm(&difference(&new, &predicted), &w);
+                    // Below CORNER_STEP a turn is a corner of the branch (the orbit grazing
+                    // the flange's dead band), not a jump to another sheet.
+                    if (turn >= 0.9 && correction <= 0.5 * ds) || ds <= CORNER_STEP {
+                        break Some((orbit, ds, correction / ds));
+                    }
+                    format!(
+                        "the step turns the branch by {:.0} degrees (correction {correction:.3e} of step {ds:.3e})",
+                        turn.clamp(-1.0, 1.0).acos().to_degrees()
+                    )
+                }
+                Err(BogieError::NoConvergence { what, .. }) => what,
+                Err(BogieError::NonFinite { what }) => {
+                    format!("the orbit leaves the model's range ({what})")
+                }
+                Err(BogieError::InvalidArgument { name, value, .. }) if name == "V" => {
+                    format!("the predicted speed {value} m/s is not > 0")
+                }
+                Err(e) => return Err(e),
+            };
+            ds *= 0.5;
+            if ds < opts.ds_min {
+                let speed = cur[cur.len() - 1];
+                if reason.starts_with("the orbit leaves") {
+                    break None;
+                }
+                return Err(BogieError::NoConvergence {
+                    what: format!(
+                        "the continuation at step {} (V = {speed} m/s, peak y_f = {:.4e} m): the step fell below ds_min = {}; {reason}",
+                        orbits.len(),
+                        orbits[orbits.len() - 1].peaks[0],
+                        opts.ds_min
+                    ),
+                    max_iterations: opts.orbit.max_iterations,
+                });
+            }
+        };
+        let Some((orbit, used, relative)) = accepted else {
+            return Ok((orbits, "the orbit leaves the model's range".to_string()));
+        };
+        // The correction grows with the branch's curvature times the step: aim it at
+        // CORRECTION_TARGET of the step, changing the step by at most 2 either way.
+        let factor = if orbit.iterations >= SHRINK_ITERATIONS {
+            0.5
+        } else {
+            (CORRECTION_TARGET / relative.max(1e-12))
+                .sqrt()
+                .clamp(0.5, 2.0)
+        };
+        ds = (used * factor).clamp(opts.ds_min, opts.ds_max);
+        if m == 1 {
+            // The next orbit on the mesh adapted to this one (with several segments the
+            // mesh stays that of the branch's start: moving it would move the segments'
+            // start states).
+            shooting = shooting.with_mesh(shooting.adapted_mesh(&orbit)?);
+        }
+        let (speed, lateral, amplitude) = (orbit.speed, orbit.lateral_peak(), orbit.peaks[0]);
+        if speed < v_range.0 || speed > v_range.1 {
+            return Ok((orbits, format!("the speed {speed:.6} m/s leaves the range")));
+        }
+        orbits.push(orbit);
+        if lateral > opts.max_lateral {
+            return Ok((
+                orbits,
+                format!("the lateral displacement {lateral:.4e} m passes max_lateral"),
+            ));
+        }
+        if amplitude < 0.5 * opts.start_amplitude {
+            return Ok((
+                orbits,
+                "the branch returns to the straight running".to_string(),
+            ));
+        }
+    }
+    Ok((orbits, format!("max_points = {} reached", opts.max_points)))
+}
+
+/// The bifurcation diagram of `model` over the speeds `v_range` (m/s): a branch from each
+/// Hopf point of the linearised model in the range.
+pub fn bifurcation_diagram(
+    model: &NonlinearModel,
+    v_range: (f64, f64),
+    opts: &ContinuationOptions,
+    check: &dyn Fn() -> Result<()>,
+) -> Result<Diagram> {
+    let (v_min, v_max) = v_range;
+    if !(v_min.is_finite() && v_max.is_finite() && v_min > 0.0 && v_min < v_max) {
+        return Err(BogieError::argument(
+            "v_range",
+            format!("({v_min}, {v_max})"),
+            "finite speeds 0 < v_min < v_max (m/s)",
+        ));
+    }
+    opts.check()?;
+    if !bounds_hunting(model) {
+        return Err(BogieError::argument(
+            "creep_law",
+            "\"linear\" with flange_stiffness = 0",
+            "a saturating creep law (\"she\", \"polach\") or a flange (flange_stiffness > 0): with linear creep forces and no flange nothing bounds the amplitude, so there is no branch of bounded hunting",
+        ));
+    }
+    let law: ContactLaw = model.law();
+    let sm = state_matrices_for(model.params(), law)?;
+    let analysis = stability_analysis(&sm, v_max)?;
+    let critical = analysis.critical_speed();
+    let linear_speed = if critical.is_finite() && critical > 0.0 {
+        critical
+    } else {
+        f64::NAN
+    };
+    let hopfs: Vec<_> = analysis
+        .hopf_points
+        .iter()
+        .filter(|h| h.speed >= v_min && h.speed <= v_max)
+        .copied()
+        .collect();
+    let shooting = Shooting::new(model, opts.orbit)?;
+    let threshold = model.params().flange_clearance - 0.5 * model.flange_width();
+    let mut diagram = Diagram {
+        points: Vec::new(),
+        special: Vec::new(),
+        branches: Vec::new(),
+        hopf_speeds: hopfs.iter().map(|h| h.speed).collect(),
+        linear_speed,
+        v_range,
+    };
+    for hopf in &hopfs {
+        let branch = diagram.branches.len();
+        let begin = start::start_at_hopf(&shooting, &sm, hopf, opts.start_amplitude, check)?;
+        let (orbits, end) = follow(&shooting, begin.orbits.to_vec(), v_range, opts, check)?;
+        let first_row = diagram.points.len();
+        let mut arc = vec![0.0];
+        let w = weights(opts.orbit.segments, orbits[0].period);
+        for k in 1..orbits.len() {
+            let d = difference(&orbits[k].unknowns(), &orbits[k - 1].unknowns());
+            arc.push(arc[k - 1] + norm(&d, &w));
+        }
+        diagram.special.push(SpecialPoint {
+            kind: SpecialKind::Hopf,
+            speed: begin.speed,
+            row: first_row,
+            amplitude: 0.0,
+            branch,
+        });
+        // Speeds that differ by less than this are the same to the solver's tolerance.
+        let resolution = FOLD_RESOLUTION * opts.orbit.tol * hopf.speed;
+        let folds = special::folds(&orbits, &arc, resolution, first_row, branch);
+        let fold_rows: Vec<usize> = folds.iter().map(|f| f.row).collect();
+        diagram.special.extend(folds);
+        diagram
+            .special
+            .extend(special::crossings(&orbits, &fold_rows, first_row, branch));
+        if model.params().flange_stiffness > 0.0 {
+            diagram.special.extend(special::flange_contacts(
+                &orbits, threshold, first_row, branch,
+            ));
+        }
+        diagram.branches.push(BranchInfo {
+            linear_speed: hopf.speed,
+            hopf_speed: begin.speed,
+            hopf_type: begin.hopf_type,
+            end,
+        });
+        diagram.points.extend(
+            orbits
+                .into_iter()
+                .map(|orbit| DiagramPoint { orbit, branch }),
+        );
+    }
+    diagram
+        .special
+        .sort_by(|a, b| a.branch.cmp(&b.branch).then(a.row.cmp(&b.row)));
+    Ok(diagram)
+}

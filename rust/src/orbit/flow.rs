@@ -1,0 +1,363 @@
+//! The flow map of the nonlinear model over a time span by classical Runge-Kutta with a
+//! fixed number of steps, and its derivatives (the variational equations).
+//!
+//! In the scaled time `sigma = t / tau` the equations are `x' = tau f(V, x)` on
+//! `sigma in [0, 1]`, integrated by RK4 with `n` steps of `1/n` (the stages of RK4 with
+//! step `tau / n` in `t`). Differentiating every stage of the scheme gives the derivatives
+//! of the discrete map `x_n(x0, tau, V)`, not an approximation of those of the flow: with
+//! `Z = dx/d(x0, tau, V)` (8 x 10) each stage's slope `k = tau f(x_s)` has the derivative
+//! `K = tau J(x_s) Z_s + [0 | f(x_s) | tau f_V(x_s)]`, with `J = df/dx` and `f_V = df/dV`
+//! by central differences ([`Flow::jacobian`]). The monodromy matrix of an orbit is the
+//! first eight columns of `Z` after one period. The steps need not be equal: a mesh of
+//! steps in scaled time ([`uniform`], or one adapted to the orbit, [`crate::orbit::mesh`]) is
+//! given.
+//!
+//! The exact flange dead band (`flange_width = 0`) has a kink at `|y| = clearance`. A step
+//! over which a wheelset's branch ([`Branch`]) changes is cut where it changes: the
+//! crossing is located on RK4 sub-steps of the held branch (Illinois' method, to 1e-13 of
+//! the step), the step goes there on the old branch and on from there on the new one, so
+//! that every stage sees one smooth piece and the scheme keeps its fourth order. The flange
+//! force is continuous at the kink, so the derivatives need no jump there (the saltation
+//! matrix is the identity).
+
+use nalgebra::SMatrix;
+
+use crate::error::Result;
+use crate::integrate::dopri5::locate;
+use crate::integrate::State;
+use crate::model::Mat8;
+use crate::nonlinear::{Branch, NonlinearModel};
+
+/// The derivatives of the end state of a flow map: `d x_n / d(x0, tau, V)` as columns
+/// 0..8, 8 and 9.
+pub type Tangents = SMatrix<f64, 8, 10>;
+
+/// The end of a flow map and what was seen on the way.
+#[derive(Debug, Clone, Copy)]
+pub struct FlowEnd {
+    /// The state after the span.
+    pub state: State,
+    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` at the step ends, start included (m, m,
+    /// rad, rad).
+    pub peaks: [f64; 4],
+}
+
+/// `cbrt(eps)`: the relative step of central differences that balances truncation
+/// (`h^2`) against rounding (`eps / h`).
+const CENTRAL_STEP: f64 = 6.055454452393343e-6;
+
+/// The most sub-steps one step is cut into at branch changes.
+const MAX_PIECES: usize = 8;
+
+/// The flow of a model at one speed.
+#[derive(Debug, Clone, Copy)]
+pub struct Flow<'a> {
+    model: &'a NonlinearModel,
+    v: f64,
+    floors: [f64; 8],
+    kinks: bool,
+}
+
+fn track(peaks: &mut [f64; 4], x: &State) {
+    for (p, v) in peaks.iter_mut().zip(x.iter()) {
+        *p = p.max(v.abs());
+    }
+}
+
+impl<'a> Flow<'a> {
+    /// The flow of `model` at speed `v` (m/s). `scale` is the size of the motion: its
+    /// largest displacement (m or rad) and velocity (m/s or rad/s), to which the difference
+    /// steps of the Jacobian are scaled where a component is near 0.
+    pub fn new(model: &'a NonlinearModel, v: f64, scale: (f64, f64)) -> Self {
+        let (pos, vel) = (scale.0.max(1e-12), scale.1.max(1e-12));
+        Flow {
+            model,
+            v,
+            floors: [pos, pos, pos, pos, vel, vel, vel, vel],
+            kinks: model.has_kinks(),
+        }
+    }
+
+    fn branches(&self, x: &State) -> Option<[Branch; 2]> {
+        self.kinks.then(|| self.model.branches(x))
+    }
+
+    fn rhs(&self, v: f64, x: &State, on: Option<[Branch; 2]>) -> Result<State> {
+        match on {
+            Some(b) => self.model.rhs_on(v, x, b),
+            None => self.model.rhs(v, x),
+        }
+    }
+
+    /// The Jacobian `J = df/dx` (8 x 8) and `f_V = df/dV` (8) of the right-hand side at
+    /// `x` (on the branches `on`), by central differences.
+    ///
+    /// The upper half of `J` is exact (`dq/dt = q'`: `[0, I]`) and that of `f_V` is 0; the
+    /// lower halves are `(f(x + h e_j) - f(x - h e_j)) / ((x_j + h) - (x_j - h))` with
+    /// `h = cbrt(eps) max(|x_j|, floor_j)` (the floor: the motion's size), accurate to
+    /// about `1e-10` relative where `f` is smooth; at the kinks of the second derivative
+    /// (SHE's law at zero creepage, the ends of a smoothed flange) the error is of the
+    /// order of the step, which Newton's method tolerates.
+    pub fn jacobian(&self, x: &State, on: Option<[Branch; 2]>) -> Result<(Mat8, State)> {
+        let mut j = Mat8::zeros();
+        for i in 0..4 {
+            j[(i, 4 + i)] = 1.0;
+        }
+        for c in 0..8 {
+            let h = CENTRAL_STEP * x[c].abs().max(self.floors[c]);
+            let mut up = *x;
+            let mut down = *x;
+            up[c] += h;
+            down[c] -= h;
+            let width = up[c] - down[c];
+            let fu = self.rhs(self.v, &up, on)?;
+            let fd = self.rhs(self.v, &down, on)?;
+            for i in 4..8 {
+                j[(i, c)] = (fu[i] - fd[i]) / width;
+            }
+        }
+        let h = CENTRAL_STEP * self.v;
+        let (vu, vd) = (self.v + h, self.v - h);
+        let fu = self.rhs(vu, x, on)?;
+        let fd = self.rhs(vd, x, on)?;
+        let mut fv = State::zeros();
+        for i in 4..8 {
+            fv[i] = (fu[i] - fd[i]) / (vu - vd);
+        }
+        Ok((j, fv))
+    }
+
+    /// One RK4 step of `h` (scaled time) of `x' = tau f(x)` on the branches `on`.
+    fn step(&self, x: &State, tau: f64, h: f64, on: Option<[Branch; 2]>) -> Result<State> {
+        let v = self.v;
+        let k1 = self.rhs(v, x, on)? * tau;
+        let k2 = self.rhs(v, &(x + k1 * (0.5 * h)), on)? * tau;
+        let k3 = self.rhs(v, &(x + k2 * (0.5 * h)), on)? * tau;
+        let k4 = self.rhs(v, &(x + k3 * h), on)? * tau;
+        Ok(x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+    }
+
+    /// The pieces of a step of `h` from `x`: fractions of the step and the branches held
+    /// on each, cut where the branch changes (module docs).
+    fn pieces(&self, x: &State, tau: f64, h: f64) -> Result<Vec<(f64, Option<[Branch; 2]>)>> {
+        let on = self.branches(x);
+        if !self.kinks {
+            return Ok(vec![(1.0, on)]);
+        }
+        let mut out = Vec::with_capacity(2);
+        let (mut at, mut start, mut done) = (*x, 0.0_f64, false);
+        let mut held = on;
+        while !done {
+            let rest = 1.0 - start;
+            let end = self.step(&at, tau, rest * h, held)?;
+            let after = self.branches(&end);
+            if after == held || out.len() + 1 >= MAX_PIECES {
+                out.push((rest, held));
+                done = true;
+                continue;
+            }
+            // The earliest crossing among the switching functions that changed sign.
+            let g = |s: &State| self.model.switches(s);
+            let g0 = g(&at);
+            let g1 = g(&end);
+            let fraction = |theta: f64| self.step(&at, tau, theta * rest * h, held);
+            // A sub-step that leaves the model's range reads as before the crossing; the
+            // cut below then reports the error.
+            let dense = |theta: f64| fraction(theta).unwrap_or(at);
+            let mut theta = 1.0_f64;
+            for j in 0..4 {
+                if (g0[j] > 0.0) != (g1[j] > 0.0) {
+                    theta = theta.min(locate(&g, &dense, j, g0[j] > 0.0, g0[j], g1[j], 1e-13));
+                }
+            }
+            let cut = fraction(theta)?;
+            out.push((theta * rest, held));
+            start += theta * rest;
+            at = cut;
+            held = self.branches(&at);
+            if theta >= 1.0 {
+                done = true;
+            }
+        }
+        Ok(out)
+    }
+
+    /// One step of `h` (scaled time) from `x`, cut where a flange branch changes.
+    fn advance(&self, x: &State, tau: f64, h: f64) -> Result<State> {
+        if !self.kinks {
+            return self.step(x, tau, h, None);
+        }
+        let mut x = *x;
+        for (fraction, on) in self.pieces(&x, tau, h)? {
+            x = self.step(&x, tau, fraction * h, on)?;
+        }
+        Ok(x)
+    }
+
+    /// The RK4 map over the span `tau` (s) from `x0`, with the steps `mesh` in scaled time
+    /// (fractions of `tau`; their sum is the span's share of `tau`).
+    pub fn run(&self, x0: &State, tau: f64, mesh: &[f64]) -> Result<FlowEnd> {
+        let mut x = *x0;
+        let mut peaks = [0.0; 4];
+        track(&mut peaks, &x);
+        for &h in mesh {
+            x = self.advance(&x, tau, h)?;
+            track(&mut peaks, &x);
+        }
+        Ok(FlowEnd { state: x, peaks })
+    }
+
+    /// The local error of each step of `mesh` along the flow from `x0`: the largest
+    /// difference between one step and two half steps, each component divided by `scale`
+    /// (the motion's displacement and velocity sizes).
+    pub fn local_errors(
+        &self,
+        x0: &State,
+        tau: f64,
+        mesh: &[f64],
+        scale: (f64, f64),
+    ) -> Result<Vec<f64>> {
+        let mut x = *x0;
+        let mut out = Vec::with_capacity(mesh.len());
+        for &h in mesh {
+            let one = self.advance(&x, tau, h)?;
+            let half = self.advance(&x, tau, 0.5 * h)?;
+            let two = self.advance(&half, tau, 0.5 * h)?;
+            let mut e = 0.0_f64;
+            for i in 0..8 {
+                let sc = if i < 4 { scale.0 } else { scale.1 };
+                e = e.max(((one[i] - two[i]) / sc).abs());
+            }
+            out.push(e);
+            x = two;
+        }
+        Ok(out)
+    }
+
+    /// The slope `k = tau f(x)` of a stage and its derivative `K` (module docs).
+    fn stage(
+        &self,
+        tau: f64,
+        x: &State,
+        z: &Tangents,
+        on: Option<[Branch; 2]>,
+    ) -> Result<(State, Tangents)> {
+        let f = self.rhs(self.v, x, on)?;
+        let (j, fv) = self.jacobian(x, on)?;
+        let mut dk = (j * z) * tau;
+        for i in 0..8 {
+            dk[(i, 8)] += f[i];
+            dk[(i, 9)] += tau * fv[i];
+        }
+        Ok((f * tau, dk))
+    }
+
+    fn step_with_tangents(
+        &self,
+        x: &State,
+        z: &Tangents,
+        tau: f64,
+        h: f64,
+        on: Option<[Branch; 2]>,
+    ) -> Result<(State, Tangents)> {
+        let (k1, d1) = self.stage(tau, x, z, on)?;
+        let (k2, d2) = self.stage(tau, &(x + k1 * (0.5 * h)), &(z + d1 * (0.5 * h)), on)?;
+        let (k3, d3) = self.stage(tau, &(x + k2 * (0.5 * h)), &(z + d2 * (0.5 * h)), on)?;
+        let (k4, d4) = self.stage(tau, &(x + k3 * h), &(z + d3 * h), on)?;
+        Ok((
+            x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0),
+            z + (d1 + (d2 + d3) * 2.0 + d4) * (h / 6.0),
+        ))
+    }
+
+    /// [`Flow::run`] with the derivatives of the end state with respect to `x0`, `tau`
+    /// and the speed.
+    pub fn run_with_tangents(
+        &self,
+        x0: &State,
+        tau: f64,
+        mesh: &[f64],
+    ) -> Result<(FlowEnd, Tangents)> {
+        let mut x = *x0;
+        let mut z = Tangents::zeros();
+        for i in 0..8 {
+            z[(i, i)] = 1.0;
+        }
+        let mut peaks = [0.0; 4];
+        track(&mut peaks, &x);
+        for &h in mesh {
+            if self.kinks {
+                for (fraction, on) in self.pieces(&x, tau, h)? {
+                    (x, z) = self.step_with_tangents(&x, &z, tau, fraction * h, on)?;
+                }
+            } else {
+                (x, z) = self.step_with_tangents(&x, &z, tau, h, None)?;
+            }
+            track(&mut peaks, &x);
+        }
+        Ok((FlowEnd { state: x, peaks }, z))
+    }
+}
+
+/// A uniform mesh of `n` steps over the scaled time `[0, 1]`.
+pub fn uniform(n: usize) -> Vec<f64> {
+    vec![1.0 / n as f64; n]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::creep_law::CreepLaw;
+    use crate::contact::law::ContactLaw;
+    use crate::contact::HertzMethod;
+    use crate::params::BogieParams;
+
+    fn model(width: f64) -> NonlinearModel {
+        let p = BogieParams {
+            flange_stiffness: 1.46e7,
+            ..BogieParams::default()
+        };
+        let law = ContactLaw::kalker(HertzMethod::Exact).with_creep_law(CreepLaw::She);
+        NonlinearModel::new(&p, law, width).unwrap()
+    }
+
+    /// The tangents are the derivatives of the discrete map: each column against central
+    /// differences of `run` (a step of 1e-6 relative: truncation ~1e-12 and rounding ~1e-10
+    /// of the column; the Jacobian's own differences add ~1e-9), on a span that crosses
+    /// the smoothed flange and, with the exact dead band, the kinks.
+    #[test]
+    fn tangents_are_the_derivatives_of_the_discrete_map() {
+        let x0 = State::from_column_slice(&[8.5e-3, 7e-3, 1e-3, -1e-3, 0.0, 0.15, 0.01, 0.02]);
+        let (v, tau) = (65.0, 0.08);
+        let n = uniform(40);
+        for width in [1e-3, 0.0] {
+            let m = model(width);
+            let flow = Flow::new(&m, v, (1e-2, 0.2));
+            let (_, z) = flow.run_with_tangents(&x0, tau, &n).unwrap();
+            for c in 0..10 {
+                let base = match c {
+                    8 => tau,
+                    9 => v,
+                    _ => x0[c].abs().max(1e-3),
+                };
+                let h = 1e-6 * base;
+                let at = |s: f64| {
+                    let (mut x, mut t, mut w) = (x0, tau, v);
+                    match c {
+                        8 => t += s,
+                        9 => w += s,
+                        _ => x[c] += s,
+                    }
+                    Flow::new(&m, w, (1e-2, 0.2)).run(&x, t, &n).unwrap().state
+                };
+                let fd = (at(h) - at(-h)) / (2.0 * h);
+                let scale = z.column(c).amax().max(fd.amax());
+                let err = (z.column(c) - fd).amax();
+                assert!(
+                    err <= 1e-5 * scale,
+                    "width {width}, column {c}: {err:e} of {scale:e}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,597 @@
+//! Periodic orbits of the nonlinear model at a constant speed (hunting), by shooting.
+//!
+//! An orbit is the start state `x0` and the period `T` with `x(T) = x0`, where `x(t)` is
+//! the RK4 flow of [`flow`] on a mesh of steps over the period (uniform, then adapted to
+//! the orbit: [`mesh`]): the orbit of the discrete map, which converges to the exact one
+//! at fourth order where the right-hand side is smooth. Multiple shooting cuts the period into `m` segments of equal duration, with
+//! a start state each (`8 m + 2` unknowns with `T` and `V`); it keeps the Newton matrix
+//! well conditioned where the orbit is strongly unstable.
+//!
+//! The equations (`8 m + 2`):
+//! - continuity, `phi(X_j, T/m, V) - X_{j+1} = 0` (`X_m = X_0`, 8 m equations);
+//! - the phase condition `X_0[4] = 0`: the orbit starts where the front wheelset's
+//!   lateral velocity is 0, a turning point of `y_f` (every hunting motion has two a period);
+//! - one condition that fixes the family's parameter ([`Closing`]): the speed, the
+//!   amplitude `X_0[0]`, or the pseudo-arclength condition of a continuation step.
+//!
+//! Newton's method uses the exact derivatives of the discrete map (the variational
+//! equations of [`flow::flow_with_tangents`]); its monodromy matrix
+//! `M = Phi_{m-1} ... Phi_0` gives the Floquet multipliers ([`floquet`]).
+
+pub mod floquet;
+pub mod flow;
+pub mod mesh;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::error::{BogieError, Result};
+use crate::integrate::State;
+use crate::model::Mat8;
+use crate::nonlinear::NonlinearModel;
+use crate::params::check;
+use floquet::Multipliers;
+use flow::{uniform, Flow, Tangents};
+use mesh::{equidistribute, MeshOptions};
+
+/// How periodic orbits are discretised and solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitOptions {
+    /// RK4 steps per period of the first (uniform) mesh, and the fewest of an adapted one
+    /// (a multiple of `segments`, >= 16).
+    pub steps: usize,
+    /// The most steps per period of an adapted mesh.
+    pub max_steps: usize,
+    /// The local error per step that an adapted mesh aims at ([`mesh`]), relative to the
+    /// orbit's size.
+    pub local_tol: f64,
+    /// Shooting segments (1: single shooting).
+    pub segments: usize,
+    /// Newton's method stops when no unknown changes by more than `tol` relative to its
+    /// scale (the orbit's largest displacement or velocity, the period, the speed).
+    pub tol: f64,
+    /// Cap on Newton iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for OrbitOptions {
+    fn default() -> Self {
+        OrbitOptions {
+            steps: 256,
+            max_steps: 8192,
+            local_tol: 1e-12,
+            segments: 1,
+            tol: 1e-10,
+            max_iterations: 30,
+        }
+    }
+}
+
+impl OrbitOptions {
+    /// The options of the mesh adaptation.
+    pub fn mesh(&self) -> MeshOptions {
+        MeshOptions {
+            min_steps: self.steps,
+            max_steps: self.max_steps,
+            local_tol: self.local_tol,
+        }
+    }
+
+    /// Checks the options.
+    pub fn check(&self) -> Result<()> {
+        if self.segments == 0 || self.segments > 64 {
+            return Err(BogieError::argument(
+                "segments",
+                self.segments,
+                "an integer in 1..=64",
+            ));
+        }
+        if self.steps < 16 || self.steps > 1 << 20 || self.steps % self.segments != 0 {
+            return Err(BogieError::argument(
+                "steps",
+                self.steps,
+                &format!(
+                    "an integer in 16..=1048576 and a multiple of segments = {}",
+                    self.segments
+                ),
+            ));
+        }
+        if !(self.tol.is_finite() && self.tol > 0.0 && self.tol < 1e-2) {
+            return Err(BogieError::argument(
+                "tol",
+                self.tol,
+                "finite, in (0, 0.01)",
+            ));
+        }
+        self.mesh().check()?;
+        if self.max_iterations == 0 || self.max_iterations > 1000 {
+            return Err(BogieError::argument(
+                "max_iterations",
+                self.max_iterations,
+                "an integer in 1..=1000",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The condition that closes the shooting equations.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Closing {
+    /// The speed is fixed, m/s.
+    Speed(f64),
+    /// The start displacement `X_0[0] = y_f(0)` is fixed, m (the speed is free).
+    Amplitude(f64),
+    /// Pseudo-arclength: `sum_i w_i d_i (u_i - p_i) = 0` over the unknowns `u`, with the
+    /// direction `d`, the predicted point `p` and the weights `w`.
+    Arclength {
+        /// The unit direction of the step (in the weighted norm).
+        direction: Vec<f64>,
+        /// The predicted unknowns.
+        predicted: Vec<f64>,
+        /// The weights of the norm.
+        weights: Vec<f64>,
+    },
+}
+
+/// A periodic orbit of the discrete map.
+#[derive(Debug, Clone)]
+pub struct Orbit {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Period, s.
+    pub period: f64,
+    /// The start states of the segments (the first is the orbit's state at `t = 0`).
+    pub starts: Vec<State>,
+    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` over the orbit's step ends (m, m, rad,
+    /// rad).
+    pub peaks: [f64; 4],
+    /// The monodromy matrix.
+    pub monodromy: Mat8,
+    /// The Floquet multipliers.
+    pub multipliers: Multipliers,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// `max |x(T) - x0|` relative to the orbit's scale at the solution.
+    pub residual: f64,
+    /// The mesh: RK4 steps in scaled time (fractions of the period).
+    pub mesh: Vec<f64>,
+    /// The derivatives of the continuity residuals at the orbit (8 m x (8 m + 2)): the
+    /// Newton matrix of the next solve near it (chord iterations).
+    pub jacobian: DMatrix<f64>,
+}
+
+impl Orbit {
+    /// The state at `t = 0`.
+    pub fn state0(&self) -> State {
+        self.starts[0]
+    }
+
+    /// The unknowns `[X_0, ..., X_{m-1}, T, V]`.
+    pub fn unknowns(&self) -> Vec<f64> {
+        let mut u: Vec<f64> = self.starts.iter().flat_map(|s| s.iter().copied()).collect();
+        u.push(self.period);
+        u.push(self.speed);
+        u
+    }
+
+    /// The largest lateral displacement of the two wheelsets, m.
+    pub fn lateral_peak(&self) -> f64 {
+        self.peaks[0].max(self.peaks[1])
+    }
+}
+
+/// A shooting problem: a model and how its orbits are discretised.
+#[derive(Debug, Clone)]
+pub struct Shooting<'a> {
+    model: &'a NonlinearModel,
+    opts: OrbitOptions,
+    mesh: Vec<f64>,
+}
+
+/// The state components' scales of a set of start states: the largest displacement for
+/// the first four, the largest velocity for the last four.
+fn state_scales(starts: &[State]) -> (f64, f64) {
+    let mut pos = 0.0_f64;
+    let mut vel = 0.0_f64;
+    for s in starts {
+        for i in 0..4 {
+            pos = pos.max(s[i].abs());
+            vel = vel.max(s[4 + i].abs());
+        }
+    }
+    (pos.max(f64::MIN_POSITIVE), vel.max(f64::MIN_POSITIVE))
+}
+
+fn starts_of(u: &[f64], m: usize) -> Vec<State> {
+    (0..m)
+        .map(|j| State::from_column_slice(&u[8 * j..8 * j + 8]))
+        .collect()
+}
+
+impl<'a> Shooting<'a> {
+    /// The problem of `model` with the options `opts` (checked).
+    pub fn new(model: &'a NonlinearModel, opts: OrbitOptions) -> Result<Self> {
+        opts.check()?;
+        Ok(Shooting {
+            model,
+            opts,
+            mesh: uniform(opts.steps),
+        })
+    }
+
+    /// The problem on another mesh (steps in scaled time summing to 1, a multiple of the
+    /// segments in number).
+    pub fn with_mesh(&self, mesh: Vec<f64>) -> Self {
+        debug_assert!(mesh.len() % self.opts.segments == 0);
+        Shooting {
+            model: self.model,
+            opts: self.opts,
+            mesh,
+        }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &[f64] {
+        &self.mesh
+    }
+
+    /// The mesh that spreads the local errors along `orbit` evenly ([`mesh`]).
+    pub fn adapted_mesh(&self, orbit: &Orbit) -> Result<Vec<f64>> {
+        let scale = state_scales(&orbit.starts);
+        let flow = Flow::new(self.model, orbit.speed, scale);
+        let mut errors = Vec::with_capacity(self.mesh.len());
+        for (j, start) in orbit.starts.iter().enumerate() {
+            errors.extend(flow.local_errors(start, orbit.period, self.segment(j), scale)?);
+        }
+        Ok(equidistribute(
+            &self.mesh,
+            &errors,
+            &self.opts.mesh(),
+            self.opts.segments,
+        ))
+    }
+
+    /// The options.
+    pub fn options(&self) -> OrbitOptions {
+        self.opts
+    }
+
+    /// The model.
+    pub fn model(&self) -> &NonlinearModel {
+        self.model
+    }
+
+    /// The steps of segment `j`.
+    fn segment(&self, j: usize) -> &[f64] {
+        let per = self.mesh.len() / self.opts.segments;
+        &self.mesh[j * per..(j + 1) * per]
+    }
+
+    fn check_unknowns(&self, u: &[f64]) -> Result<(f64, f64)> {
+        let m = self.opts.segments;
+        let (period, v) = (u[8 * m], u[8 * m + 1]);
+        if !(period.is_finite() && period > 0.0) {
+            return Err(BogieError::NonFinite {
+                what: format!("the period of the periodic orbit ({period} s)"),
+            });
+        }
+        check::speed("V", v)?;
+        Ok((period, v))
+    }
+
+    /// The continuity residuals (8 m) and the peaks along the orbit.
+    pub fn residual(&self, u: &[f64]) -> Result<(Vec<f64>, [f64; 4])> {
+        let m = self.opts.segments;
+        let (period, v) = self.check_unknowns(u)?;
+        let starts = starts_of(u, m);
+        let flow = Flow::new(self.model, v, state_scales(&starts));
+        let mut g = vec![0.0; 8 * m];
+        let mut peaks = [0.0_f64; 4];
+        for j in 0..m {
+            let end = flow.run(&starts[j], period, self.segment(j))?;
+            let next = &starts[(j + 1) % m];
+            for i in 0..8 {
+                g[8 * j + i] = end.state[i] - next[i];
+            }
+            for k in 0..4 {
+                peaks[k] = peaks[k].max(end.peaks[k]);
+            }
+        }
+        Ok((g, peaks))
+    }
+
+    /// The continuity residuals, their derivatives (8 m x (8 m + 2)) and the segments'
+    /// tangents.
+    #[allow(clippy::type_complexity)]
+    fn linearised(&self, u: &[f64]) -> Result<(Vec<f64>, DMatrix<f64>, Vec<Tangents>, [f64; 4])> {
+        let m = self.opts.segments;
+        let n = 8 * m;
+        let (period, v) = self.check_unknowns(u)?;
+        let starts = starts_of(u, m);
+        let flow = Flow::new(self.model, v, state_scales(&starts));
+        let mut g = vec![0.0; n];
+        let mut jac = DMatrix::zeros(n, n + 2);
+        let mut tangents = Vec::with_capacity(m);
+        let mut peaks = [0.0_f64; 4];
+        for j in 0..m {
+            let (end, z) = flow.run_with_tangents(&starts[j], period, self.segment(j))?;
+            let k = (j + 1) % m;
+            for i in 0..8 {
+                g[8 * j + i] = end.state[i] - starts[k][i];
+                for c in 0..8 {
+                    jac[(8 * j + i, 8 * j + c)] += z[(i, c)];
+                }
+                jac[(8 * j + i, 8 * k + i)] -= 1.0;
+                jac[(8 * j + i, n)] = z[(i, 8)];
+                jac[(8 * j + i, n + 1)] = z[(i, 9)];
+            }
+            tangents.push(z);
+            for k in 0..4 {
+                peaks[k] = peaks[k].max(end.peaks[k]);
+            }
+        }
+        Ok((g, jac, tangents, peaks))
+    }
+
+    /// The monodromy matrix of the segments' tangents.
+    fn monodromy(tangents: &[Tangents]) -> Mat8 {
+        let mut m = Mat8::identity();
+        for z in tangents {
+            m = z.fixed_view::<8, 8>(0, 0).into_owned() * m;
+        }
+        m
+    }
+
+    /// Solves the shooting equations with the closing condition `closing` by Newton's
+    /// method from the unknowns `u0` (`[X_0, ..., X_{m-1}, T, V]`). `check` is called before
+    /// each iteration (a stop request ends the solve with its error).
+    ///
+    /// With `near`, the derivatives of an orbit close by, the first iterations are chord
+    /// iterations on them (one flow map each instead of the variational equations); they are
+    /// computed afresh when a step does not at least halve. The derivatives at the solution
+    /// are computed once at the end (the monodromy matrix).
+    pub fn solve(
+        &self,
+        u0: &[f64],
+        closing: &Closing,
+        near: Option<&DMatrix<f64>>,
+        check: &dyn Fn() -> Result<()>,
+    ) -> Result<Orbit> {
+        let m = self.opts.segments;
+        let n = 8 * m;
+        if u0.len() != n + 2 {
+            return Err(BogieError::argument(
+                "u0",
+                format!("{} unknowns", u0.len()),
+                &format!("{} unknowns (8 per segment, the period, the speed)", n + 2),
+            ));
+        }
+        let mut u = u0.to_vec();
+        let mut last_step = f64::INFINITY;
+        let mut jac: Option<DMatrix<f64>> = near.filter(|j| j.shape() == (n, n + 2)).cloned();
+        for iteration in 1..=self.opts.max_iterations {
+            check()?;
+            let g = match &jac {
+                Some(_) => self.residual(&u)?.0,
+                None => {
+                    let (g, j, _, _) = self.linearised(&u)?;
+                    jac = Some(j);
+                    g
+                }
+            };
+            let j = jac.as_ref().expect("a Jacobian");
+            let step = self.newton_step(&u, &g, j, closing, iteration)?;
+            let (pos, vel) = state_scales(&starts_of(&u, m));
+            let scale = |i: usize| -> f64 {
+                if i == n {
+                    u[n]
+                } else if i == n + 1 {
+                    u[n + 1]
+                } else if i % 8 < 4 {
+                    pos
+                } else {
+                    vel
+                }
+            };
+            let mut size = 0.0_f64;
+            for i in 0..n + 2 {
+                size = size.max((step[i] / scale(i)).abs());
+            }
+            if !size.is_finite() {
+                return Err(BogieError::NonFinite {
+                    what: format!(
+                        "the Newton step of the periodic orbit near V = {} m/s",
+                        u[n + 1]
+                    ),
+                });
+            }
+            // A step larger than the orbit itself is cut to its size (a guess far off).
+            let damping = if size > 1.0 { 1.0 / size } else { 1.0 };
+            for i in 0..n + 2 {
+                u[i] += damping * step[i];
+            }
+            if size <= self.opts.tol {
+                return self.orbit_at(&u, iteration);
+            }
+            if iteration > 3 && size > 4.0 * last_step {
+                return Err(BogieError::NoConvergence {
+                    what: format!(
+                        "the periodic orbit near V = {} m/s: Newton's method diverges (step {size:e} after {last_step:e})",
+                        u[n + 1]
+                    ),
+                    max_iterations: self.opts.max_iterations,
+                });
+            }
+            // Chord iterations go on while each step at least halves; else the derivatives
+            // are computed afresh.
+            if size > 0.5 * last_step {
+                jac = None;
+            }
+            last_step = size;
+        }
+        Err(BogieError::NoConvergence {
+            what: format!(
+                "the periodic orbit near V = {} m/s (shooting, last relative step {last_step:e})",
+                u[n + 1]
+            ),
+            max_iterations: self.opts.max_iterations,
+        })
+    }
+
+    /// The Newton step of the shooting equations with the continuity residuals `g`, their
+    /// derivatives `jac`, the phase condition and `closing`.
+    fn newton_step(
+        &self,
+        u: &[f64],
+        g: &[f64],
+        jac: &DMatrix<f64>,
+        closing: &Closing,
+        iteration: usize,
+    ) -> Result<DVector<f64>> {
+        let n = 8 * self.opts.segments;
+        let mut a = DMatrix::zeros(n + 2, n + 2);
+        a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
+        let mut rhs = DVector::zeros(n + 2);
+        for i in 0..n {
+            rhs[i] = -g[i];
+        }
+        // The phase condition X_0[4] = 0.
+        a[(n, 4)] = 1.0;
+        rhs[n] = -u[4];
+        match closing {
+            Closing::Speed(v) => {
+                a[(n + 1, n + 1)] = 1.0;
+                rhs[n + 1] = v - u[n + 1];
+            }
+            Closing::Amplitude(y) => {
+                a[(n + 1, 0)] = 1.0;
+                rhs[n + 1] = y - u[0];
+            }
+            Closing::Arclength {
+                direction,
+                predicted,
+                weights,
+            } => {
+                let mut r = 0.0;
+                for i in 0..n + 2 {
+                    let w = weights[i] * weights[i] * direction[i];
+                    a[(n + 1, i)] = w;
+                    r += w * (u[i] - predicted[i]);
+                }
+                rhs[n + 1] = -r;
+            }
+        }
+        a.lu().solve(&rhs).ok_or_else(|| BogieError::NoConvergence {
+            what: format!(
+                "the periodic orbit near V = {} m/s: the shooting equations are singular at Newton iteration {iteration}",
+                u[n + 1]
+            ),
+            max_iterations: self.opts.max_iterations,
+        })
+    }
+
+    /// The orbit of the converged unknowns `u`, with its derivatives and multipliers.
+    fn orbit_at(&self, u: &[f64], iterations: usize) -> Result<Orbit> {
+        let m = self.opts.segments;
+        let (g, jacobian, tangents, peaks) = self.linearised(u)?;
+        let starts = starts_of(u, m);
+        let (pos, vel) = state_scales(&starts);
+        let residual = g
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r / if i % 8 < 4 { pos } else { vel }).abs())
+            .fold(0.0, f64::max);
+        let monodromy = Self::monodromy(&tangents);
+        Ok(Orbit {
+            speed: u[8 * m + 1],
+            period: u[8 * m],
+            starts,
+            peaks,
+            multipliers: Multipliers::of(&monodromy)?,
+            monodromy,
+            iterations,
+            residual,
+            mesh: self.mesh.clone(),
+            jacobian,
+        })
+    }
+
+    /// Unknowns for a start state `x0` on the section and a period: the segments' starts
+    /// from the flow.
+    pub fn unknowns_from(&self, x0: &State, period: f64, v: f64) -> Result<Vec<f64>> {
+        let m = self.opts.segments;
+        let mut u = Vec::with_capacity(8 * m + 2);
+        let mut x = *x0;
+        let flow = Flow::new(self.model, v, state_scales(&[*x0]));
+        for j in 0..m {
+            u.extend(x.iter().copied());
+            if j + 1 < m {
+                x = flow.run(&x, period, self.segment(j))?.state;
+            }
+        }
+        u.push(period);
+        u.push(v);
+        Ok(u)
+    }
+}
+
+/// Moves a state of a hunting motion onto the section `y_f' = 0`: follows the RK4 flow
+/// (steps of `period / steps`) for up to one period `period` (s) until `y_f'` changes sign
+/// from positive to non-positive (a maximum of `y_f`) and returns the nearer of the two
+/// step ends with `y_f'` set to 0.
+pub fn onto_section(
+    model: &NonlinearModel,
+    v: f64,
+    x: &State,
+    period: f64,
+    steps: usize,
+) -> Result<State> {
+    let h = period / steps as f64;
+    let mut a = *x;
+    let flow = Flow::new(model, v, state_scales(&[*x]));
+    for _ in 0..2 * steps {
+        let b = flow.run(&a, h, &[1.0])?.state;
+        if a[4] > 0.0 && b[4] <= 0.0 {
+            let mut s = if a[4].abs() < b[4].abs() { a } else { b };
+            s[4] = 0.0;
+            return Ok(s);
+        }
+        a = b;
+    }
+    Err(BogieError::argument(
+        "guess",
+        "a state whose front lateral velocity y_f' does not change sign within two periods",
+        "a state on (or near) a hunting motion with the given period",
+    ))
+}
+
+/// The periodic orbit at speed `v` (m/s) near the state `guess` of a hunting motion with
+/// period about `period` (s).
+pub fn periodic_orbit(
+    model: &NonlinearModel,
+    v: f64,
+    guess: &State,
+    period: f64,
+    opts: OrbitOptions,
+    check: &dyn Fn() -> Result<()>,
+) -> Result<Orbit> {
+    check::speed("V", v)?;
+    if !(period.is_finite() && period > 0.0) {
+        return Err(BogieError::argument("period", period, "finite and > 0 (s)"));
+    }
+    if guess.iter().any(|x| !x.is_finite()) {
+        return Err(BogieError::argument(
+            "guess",
+            "a state with a non-finite value",
+            "8 finite values",
+        ));
+    }
+    let shooting = Shooting::new(model, opts)?;
+    let x0 = onto_section(model, v, guess, period, opts.steps)?;
+    let u0 = shooting.unknowns_from(&x0, period, v)?;
+    let first = shooting.solve(&u0, &Closing::Speed(v), None, check)?;
+    // Once more on the mesh adapted to the orbit.
+    let adapted = shooting.with_mesh(shooting.adapted_mesh(&first)?);
+    let u1 = adapted.unknowns_from(&first.state0(), first.period, v)?;
+    adapted.solve(&u1, &Closing::Speed(v), Some(&first.jacobian), check)
+}
