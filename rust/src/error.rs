@@ -38,6 +38,9 @@ pub enum BogieError {
         /// Where it appeared.
         what: String,
     },
+    /// The caller asked the computation to stop ([`crate::interrupt::Interrupt`], e.g.
+    /// Ctrl-C in Python) before it finished.
+    Interrupted,
 }
 
 /// The crate's result type.
@@ -81,6 +84,9 @@ impl fmt::Display for BogieError {
                 "{what} did not converge within {max_iterations} iterations"
             ),
             BogieError::NonFinite { what } => write!(f, "non-finite value in {what}"),
+            BogieError::Interrupted => {
+                write!(f, "interrupted: the computation was asked to stop")
+            }
         }
     }
 }

@@ -25,6 +25,7 @@ pub mod eigen;
 pub mod error;
 pub mod hopf;
 pub mod integrate;
+pub mod interrupt;
 pub mod linalg;
 pub mod model;
 pub mod nonlinear;

@@ -3,7 +3,8 @@
 //! Differential Equations I", section II.4-II.6). SciPy calls this method "RK45".
 
 use crate::error::{BogieError, Result};
-use crate::integrate::{allocate, check_finite, check_grid, Ended, State, Trajectory};
+use crate::integrate::{allocate, check_finite, check_grid, Ended, State, Trajectory, CHECK_EVERY};
+use crate::interrupt::Interrupt;
 
 // Butcher tableau (c, a) and the 5th-order weights b (= last row of a: FSAL).
 const C2: f64 = 1.0 / 5.0;
@@ -103,14 +104,23 @@ pub fn dopri5<F>(
 where
     F: FnMut(f64, &State) -> Result<State>,
 {
-    let (ended, stats) = dopri5_ended(|t, x, _| f(t, x), |_| [], x0, dt_out, n_out, opts)?;
+    let (ended, stats) = dopri5_ended(
+        |t, x, _| f(t, x),
+        |_| [],
+        x0,
+        dt_out,
+        n_out,
+        opts,
+        &Interrupt::NEVER,
+    )?;
     Ok((ended.states()?, stats))
 }
 
 /// [`dopri5`] up to the last good sample: a non-finite value, an error of `f` or a step
-/// size that underflows end the run with a [`Stop`] instead of an error.
+/// size that underflows end the run with a [`Stop`](crate::integrate::Stop) instead of an
+/// error.
 pub fn dopri5_run<F>(
-    mut f: F,
+    f: F,
     x0: State,
     dt_out: f64,
     n_out: usize,
@@ -119,7 +129,32 @@ pub fn dopri5_run<F>(
 where
     F: FnMut(f64, &State) -> Result<State>,
 {
-    let (ended, stats) = dopri5_ended(|t, x, _| f(t, x), |_| [], x0, dt_out, n_out, opts)?;
+    dopri5_run_interruptible(f, x0, dt_out, n_out, opts, &Interrupt::NEVER)
+}
+
+/// [`dopri5_run`] that checks `interrupt` every [`CHECK_EVERY`] attempted steps and every
+/// [`CHECK_EVERY`] output samples: an [`BogieError::Interrupted`] when it asks to stop,
+/// else the same trajectory and counters as [`dopri5_run`], bitwise.
+pub fn dopri5_run_interruptible<F>(
+    mut f: F,
+    x0: State,
+    dt_out: f64,
+    n_out: usize,
+    opts: Dopri5Options,
+    interrupt: &Interrupt,
+) -> Result<(Trajectory, Dopri5Stats)>
+where
+    F: FnMut(f64, &State) -> Result<State>,
+{
+    let (ended, stats) = dopri5_ended(
+        |t, x, _| f(t, x),
+        |_| [],
+        x0,
+        dt_out,
+        n_out,
+        opts,
+        interrupt,
+    )?;
     Ok((ended.trajectory(dt_out), stats))
 }
 
@@ -146,7 +181,26 @@ where
     F: FnMut(f64, &State, [bool; N]) -> Result<State>,
     G: Fn(&State) -> [f64; N],
 {
-    let (ended, stats) = dopri5_ended(f, g, x0, dt_out, n_out, opts)?;
+    dopri5_switched_interruptible(f, g, x0, dt_out, n_out, opts, &Interrupt::NEVER)
+}
+
+/// [`dopri5_switched`] that checks `interrupt` as [`dopri5_run_interruptible`] does: an
+/// [`BogieError::Interrupted`] when it asks to stop, else the same trajectory and counters
+/// as [`dopri5_switched`], bitwise.
+pub fn dopri5_switched_interruptible<F, G, const N: usize>(
+    f: F,
+    g: G,
+    x0: State,
+    dt_out: f64,
+    n_out: usize,
+    opts: Dopri5Options,
+    interrupt: &Interrupt,
+) -> Result<(Trajectory, Dopri5Stats)>
+where
+    F: FnMut(f64, &State, [bool; N]) -> Result<State>,
+    G: Fn(&State) -> [f64; N],
+{
+    let (ended, stats) = dopri5_ended(f, g, x0, dt_out, n_out, opts, interrupt)?;
     Ok((ended.trajectory(dt_out), stats))
 }
 
@@ -210,6 +264,7 @@ fn dopri5_ended<F, G, const N: usize>(
     dt_out: f64,
     n_out: usize,
     opts: Dopri5Options,
+    interrupt: &Interrupt,
 ) -> Result<(Ended, Dopri5Stats)>
 where
     F: FnMut(f64, &State, [bool; N]) -> Result<State>,
@@ -245,9 +300,12 @@ where
             })
         }
     };
-    let error = match steps(&mut eval, &g, x0, dt_out, n_out, opts, &mut out, &mut stats) {
+    let run = steps(
+        &mut eval, &g, x0, dt_out, n_out, opts, interrupt, &mut out, &mut stats,
+    );
+    let error = match run {
         Ok(()) => None,
-        Err(e @ BogieError::NoConvergence { .. }) => return Err(e),
+        Err(e @ (BogieError::NoConvergence { .. } | BogieError::Interrupted)) => return Err(e),
         Err(e) => Some(e),
     };
     Ok((Ended { states: out, error }, stats))
@@ -262,6 +320,7 @@ fn steps<E, G, const N: usize>(
     dt_out: f64,
     n_out: usize,
     opts: Dopri5Options,
+    interrupt: &Interrupt,
     out: &mut Vec<State>,
     stats: &mut Dopri5Stats,
 ) -> Result<()>
@@ -299,7 +358,11 @@ where
     let mut next_out = 1usize;
     let mut last_rejected = false;
     while next_out <= n_out {
-        if stats.accepted + stats.rejected >= opts.max_steps {
+        let attempts = stats.accepted + stats.rejected;
+        if attempts % CHECK_EVERY == 0 {
+            interrupt.check()?;
+        }
+        if attempts >= opts.max_steps {
             return Err(BogieError::NoConvergence {
                 what: format!(
                     "Dormand-Prince integration (reached t = {t} s of {t_end} s; raise max_steps = {} or loosen rtol/atol)",
@@ -385,6 +448,9 @@ where
                 check_finite(&xk, next_out, dt_out)?;
                 out.push(xk);
                 next_out += 1;
+                if next_out % CHECK_EVERY == 0 {
+                    interrupt.check()?;
+                }
             }
             t = t_new;
             x = x_new;

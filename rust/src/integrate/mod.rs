@@ -13,17 +13,30 @@
 //! The `_run` forms ([`rk4_run`], [`analytic_run`], [`dopri5::dopri5_run`]) return a
 //! [`Trajectory`]: the states up to the last good sample and a [`Stop`] saying why a run
 //! ended early (a non-finite state, an error of the right-hand side); the plain forms turn
-//! that into the error.
+//! that into the error. Their `_interruptible` forms ([`rk4_run_interruptible`],
+//! [`analytic_run_interruptible`], [`dopri5::dopri5_run_interruptible`],
+//! [`dopri5::dopri5_switched_interruptible`]) check an [`Interrupt`] every
+//! [`CHECK_EVERY`] steps and end with [`BogieError::Interrupted`] when it asks them to
+//! stop; the other forms run with [`Interrupt::NEVER`], and a run that is not stopped gives
+//! bitwise the same states either way.
 
 pub mod dopri5;
 
 use nalgebra::SVector;
 
 use crate::error::{BogieError, Result};
+use crate::interrupt::Interrupt;
 use crate::model::Mat8;
 
 /// A state vector `[y_f, y_r, psi_f, psi_r, y_f', y_r', psi_f', psi_r']` (m, rad, m/s, rad/s).
 pub type State = SVector<f64, 8>;
+
+/// Steps (or output samples) between two checks of the [`Interrupt`]. The slowest model,
+/// Kalker's contact with Polach's creep law and the flange, takes about 7 us per RK4 step
+/// and 11 us per DOPRI5 step, so 1024 steps last about 12 ms at most; the linear model's
+/// take about 0.2 ms (0.1 ms exact), beside which a check (in the Python bindings a clock
+/// reading, and every 50 ms a visit to the interpreter of about 0.1 us) is well under 1 %.
+pub const CHECK_EVERY: usize = 1 << 10;
 
 /// Largest number of output samples one call may produce (1 GiB of states).
 pub const MAX_SAMPLES: usize = (1 << 30) / (8 * 8);
@@ -126,7 +139,13 @@ impl Ended {
     }
 }
 
-fn rk4_ended<F>(mut f: F, x0: State, dt: f64, n_steps: usize) -> Result<Ended>
+fn rk4_ended<F>(
+    mut f: F,
+    x0: State,
+    dt: f64,
+    n_steps: usize,
+    interrupt: &Interrupt,
+) -> Result<Ended>
 where
     F: FnMut(f64, &State) -> Result<State>,
 {
@@ -146,6 +165,9 @@ where
         Ok(next)
     };
     for k in 0..n_steps {
+        if k % CHECK_EVERY == 0 {
+            interrupt.check()?;
+        }
         match step(k, &x) {
             Ok(next) => {
                 x = next;
@@ -175,7 +197,23 @@ pub fn rk4_run<F>(f: F, x0: State, dt: f64, n_steps: usize) -> Result<Trajectory
 where
     F: FnMut(f64, &State) -> Result<State>,
 {
-    Ok(rk4_ended(f, x0, dt, n_steps)?.trajectory(dt))
+    rk4_run_interruptible(f, x0, dt, n_steps, &Interrupt::NEVER)
+}
+
+/// [`rk4_run`] that checks `interrupt` every [`CHECK_EVERY`] steps: an
+/// [`BogieError::Interrupted`] when it asks to stop, else the same trajectory as
+/// [`rk4_run`], bitwise.
+pub fn rk4_run_interruptible<F>(
+    f: F,
+    x0: State,
+    dt: f64,
+    n_steps: usize,
+    interrupt: &Interrupt,
+) -> Result<Trajectory>
+where
+    F: FnMut(f64, &State) -> Result<State>,
+{
+    Ok(rk4_ended(f, x0, dt, n_steps, interrupt)?.trajectory(dt))
 }
 
 /// Classical RK4 with fixed step `dt` for `x' = f(t, x)`; returns the `n_steps + 1` states
@@ -186,7 +224,7 @@ pub fn rk4<F>(f: F, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>>
 where
     F: FnMut(f64, &State) -> Result<State>,
 {
-    rk4_ended(f, x0, dt, n_steps)?.states()
+    rk4_ended(f, x0, dt, n_steps, &Interrupt::NEVER)?.states()
 }
 
 /// RK4 for the linear system `x' = A x`.
@@ -199,7 +237,13 @@ pub fn rk4_linear_run(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Tr
     rk4_run(|_, x| Ok(a * x), x0, dt, n_steps)
 }
 
-fn analytic_ended(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Ended> {
+fn analytic_ended(
+    a: &Mat8,
+    x0: State,
+    dt: f64,
+    n_steps: usize,
+    interrupt: &Interrupt,
+) -> Result<Ended> {
     check_grid(dt, n_steps)?;
     let step = (a * dt).exp();
     if step.iter().any(|v| !v.is_finite()) {
@@ -212,6 +256,9 @@ fn analytic_ended(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Ended>
     check_finite(&x, 0, dt)?;
     out.push(x);
     for k in 0..n_steps {
+        if k % CHECK_EVERY == 0 {
+            interrupt.check()?;
+        }
         let next = step * x;
         if let Err(e) = check_finite(&next, k + 1, dt) {
             return Ok(Ended {
@@ -230,10 +277,162 @@ fn analytic_ended(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Ended>
 
 /// The exact solution `x(t_k) = expm(A k dt) x0` of `x' = A x`.
 pub fn analytic(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Vec<State>> {
-    analytic_ended(a, x0, dt, n_steps)?.states()
+    analytic_ended(a, x0, dt, n_steps, &Interrupt::NEVER)?.states()
 }
 
 /// [`analytic`] up to the last good sample, with a [`Stop`] if the response overflows.
 pub fn analytic_run(a: &Mat8, x0: State, dt: f64, n_steps: usize) -> Result<Trajectory> {
-    Ok(analytic_ended(a, x0, dt, n_steps)?.trajectory(dt))
+    analytic_run_interruptible(a, x0, dt, n_steps, &Interrupt::NEVER)
+}
+
+/// [`analytic_run`] that checks `interrupt` every [`CHECK_EVERY`] steps: an
+/// [`BogieError::Interrupted`] when it asks to stop, else the same trajectory as
+/// [`analytic_run`], bitwise.
+pub fn analytic_run_interruptible(
+    a: &Mat8,
+    x0: State,
+    dt: f64,
+    n_steps: usize,
+    interrupt: &Interrupt,
+) -> Result<Trajectory> {
+    Ok(analytic_ended(a, x0, dt, n_steps, interrupt)?.trajectory(dt))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dopri5::{dopri5_run_interruptible, dopri5_switched_interruptible, Dopri5Options};
+    use super::*;
+    use std::cell::Cell;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// An undamped oscillator in the first two states: x0'' = -x0.
+    fn oscillator() -> Mat8 {
+        let mut a = Mat8::zeros();
+        a[(0, 1)] = 1.0;
+        a[(1, 0)] = -1.0;
+        a
+    }
+
+    fn start() -> State {
+        let mut x = State::zeros();
+        x[0] = 1.0;
+        x
+    }
+
+    /// A callback that says "stop" at its `n`-th call (1-based) and after, and its calls.
+    struct StopAt {
+        n: usize,
+        calls: AtomicUsize,
+    }
+
+    impl StopAt {
+        fn new(n: usize) -> Self {
+            StopAt {
+                n,
+                calls: AtomicUsize::new(0),
+            }
+        }
+        fn ask(&self) -> bool {
+            self.calls.fetch_add(1, Ordering::Relaxed) + 1 >= self.n
+        }
+        fn calls(&self) -> usize {
+            self.calls.load(Ordering::Relaxed)
+        }
+    }
+
+    #[test]
+    fn an_interrupt_that_says_stop_ends_rk4_run_with_interrupted() {
+        // Asked before the first step, then every CHECK_EVERY steps: a "stop" at the third
+        // question ends the run before step 2 CHECK_EVERY, after exactly that many steps
+        // (four evaluations each), and no states come back.
+        let stop = StopAt::new(3);
+        let ask = || stop.ask();
+        let evaluations = Cell::new(0usize);
+        let a = oscillator();
+        let f = |_: f64, x: &State| {
+            evaluations.set(evaluations.get() + 1);
+            Ok(a * x)
+        };
+        let run = rk4_run_interruptible(f, start(), 1e-3, 10 * CHECK_EVERY, &Interrupt::new(&ask));
+        assert_eq!(run, Err(BogieError::Interrupted));
+        assert_eq!(stop.calls(), 3);
+        assert_eq!(evaluations.get(), 4 * 2 * CHECK_EVERY);
+    }
+
+    #[test]
+    fn a_run_shorter_than_a_chunk_is_still_asked_once() {
+        let yes = || true;
+        let stop = Interrupt::new(&yes);
+        let a = oscillator();
+        assert_eq!(
+            rk4_run_interruptible(|_, x| Ok(a * x), start(), 1e-3, 10, &stop),
+            Err(BogieError::Interrupted)
+        );
+        assert_eq!(
+            analytic_run_interruptible(&a, start(), 1e-3, 10, &stop),
+            Err(BogieError::Interrupted)
+        );
+    }
+
+    #[test]
+    fn analytic_and_dopri5_stop_at_a_later_question_too() {
+        let a = oscillator();
+        let stop = StopAt::new(2);
+        let ask = || stop.ask();
+        let run =
+            analytic_run_interruptible(&a, start(), 1e-3, 3 * CHECK_EVERY, &Interrupt::new(&ask));
+        assert_eq!(run, Err(BogieError::Interrupted));
+        assert_eq!(stop.calls(), 2);
+
+        // DOPRI5 takes few steps on this smooth problem but puts out 3 CHECK_EVERY samples:
+        // it is asked between output samples as well as between steps, and its
+        // Interrupted is an error, not the end of a partial trajectory.
+        let opts = Dopri5Options::default();
+        let stop = StopAt::new(3);
+        let ask = || stop.ask();
+        let run = dopri5_run_interruptible(
+            |_, x| Ok(a * x),
+            start(),
+            1e-4,
+            3 * CHECK_EVERY,
+            opts,
+            &Interrupt::new(&ask),
+        );
+        assert_eq!(run, Err(BogieError::Interrupted));
+        assert_eq!(stop.calls(), 3);
+
+        let stop = StopAt::new(2);
+        let ask = || stop.ask();
+        let run = dopri5_switched_interruptible(
+            |_, x, _| Ok(a * x),
+            |x| [x[0]],
+            start(),
+            1e-4,
+            3 * CHECK_EVERY,
+            opts,
+            &Interrupt::new(&ask),
+        );
+        assert_eq!(run, Err(BogieError::Interrupted));
+    }
+
+    #[test]
+    fn an_interrupt_that_never_says_stop_changes_nothing() {
+        let no = || false;
+        let keep_going = Interrupt::new(&no);
+        let a = oscillator();
+        let n = 3 * CHECK_EVERY + 5;
+        assert_eq!(
+            rk4_run_interruptible(|_, x| Ok(a * x), start(), 1e-3, n, &keep_going),
+            rk4_linear_run(&a, start(), 1e-3, n)
+        );
+        assert_eq!(
+            analytic_run_interruptible(&a, start(), 1e-3, n, &keep_going),
+            analytic_run(&a, start(), 1e-3, n)
+        );
+        let opts = Dopri5Options::default();
+        assert_eq!(
+            dopri5_run_interruptible(|_, x| Ok(a * x), start(), 1e-3, n, opts, &keep_going),
+            dopri5::dopri5_run(|_, x| Ok(a * x), start(), 1e-3, n, opts)
+        );
+    }
 }

@@ -13,7 +13,7 @@ use crate::contact::law::{Coefficients, ContactLaw};
 use crate::contact::HertzMethod;
 use crate::error::{BogieError, Result};
 use crate::integrate::dopri5::Dopri5Options;
-use crate::integrate::State;
+use crate::integrate::{State, CHECK_EVERY};
 use crate::nonlinear::{Contacts, NonlinearModel};
 use crate::simulation::{self, Method, Speed};
 
@@ -73,7 +73,8 @@ fn speed_from(kind: &str, values: Vec<f64>) -> Result<Speed> {
 /// `method`: "rk4", "dopri5", or "analytic" (linear model only). `stats` is (accepted,
 /// rejected, evaluations, events) for dopri5, zeros otherwise. status 0: reached t_end
 /// (m = n_steps + 1); -1: the response left the model's range and ends at its last good
-/// sample (message: why, and the time).
+/// sample (message: why, and the time). A signal whose handler raises (Ctrl-C:
+/// KeyboardInterrupt) ends the run within about 0.1 s with that exception.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
@@ -95,7 +96,7 @@ fn simulate<'py>(
     let x0: Vec<f64> = x0.as_array().iter().copied().collect();
     let values: Vec<f64> = speed_values.as_array().iter().copied().collect();
     let (method, kind) = (method.to_string(), speed_kind.to_string());
-    let response = errors::run(py, move || {
+    let response = errors::run_interruptible(py, move |interrupt| {
         let p = p?;
         let law = contact_law(&contact)?;
         let speed = speed_from(&kind, values)?;
@@ -105,7 +106,17 @@ fn simulate<'py>(
             max_steps,
         };
         let method = Method::parse(&method, opts)?;
-        simulation::simulate(&p, &speed, &x0, dt, n_steps, method, law, flange_width)
+        simulation::simulate_interruptible(
+            &p,
+            &speed,
+            &x0,
+            dt,
+            n_steps,
+            method,
+            law,
+            flange_width,
+            interrupt,
+        )
     })?;
     let states = response.states;
     let stats = response.stats.map_or((0, 0, 0, 0), |st| {
@@ -131,7 +142,8 @@ fn simulate<'py>(
 ///
 /// For contact "kalker" these are the contacts that drove the run (exact Hertz solution);
 /// for "simplified", Kalker's ellipses and forces (with `hertz`) that the same motion
-/// would meet, with the run's creepage and creep law.
+/// would meet, with the run's creepage and creep law. Ctrl-C stops it as it stops
+/// `simulate`.
 #[pyfunction]
 fn contact_history<'py>(
     py: Python<'py>,
@@ -156,7 +168,7 @@ fn contact_history<'py>(
         .into_iter()
         .map(|r| State::from_iterator(r.iter().copied()))
         .collect();
-    let contacts = errors::run(py, move || {
+    let contacts = errors::run_interruptible(py, move |interrupt| {
         let law = contact_law(&contact)?;
         let hertz = HertzMethod::parse(&contact.1)?;
         let law = ContactLaw {
@@ -166,7 +178,13 @@ fn contact_history<'py>(
         let m = NonlinearModel::new(&p?, law, flange_width)?;
         rows.iter()
             .zip(&speeds)
-            .map(|(x, &v)| m.contacts(v, x))
+            .enumerate()
+            .map(|(k, (x, &v))| {
+                if k % CHECK_EVERY == 0 {
+                    interrupt.check()?;
+                }
+                m.contacts(v, x)
+            })
             .collect::<Result<Vec<_>>>()
     })?;
     let n = contacts.len();

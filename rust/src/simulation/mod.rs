@@ -10,6 +10,13 @@
 //! evaluated at every stage time. For the exact flange dead band, DOPRI5 holds each
 //! wheelset's flange branch over a step and ends steps on the crossings of
 //! `|y| = clearance` ([`dopri5_switched`]).
+//!
+//! [`simulate_interruptible`] checks an [`Interrupt`] every
+//! [`integrate::CHECK_EVERY`] steps of each method (the Python binding passes Ctrl-C);
+//! [`simulate`] never stops early for one.
+//!
+//! [`dopri5_run`]: crate::integrate::dopri5::dopri5_run
+//! [`dopri5_switched`]: crate::integrate::dopri5::dopri5_switched
 
 mod speed;
 
@@ -18,9 +25,12 @@ pub use speed::Speed;
 use crate::contact::creep_law::CreepLaw;
 use crate::contact::law::{self, Coefficients, ContactLaw};
 use crate::error::{BogieError, Result};
-use crate::integrate::dopri5::{dopri5_run, dopri5_switched, Dopri5Options, Dopri5Stats};
+use crate::integrate::dopri5::{
+    dopri5_run_interruptible, dopri5_switched_interruptible, Dopri5Options, Dopri5Stats,
+};
 pub use crate::integrate::Stop;
 use crate::integrate::{self, State, Trajectory, MAX_SAMPLES};
+use crate::interrupt::Interrupt;
 use crate::nonlinear::{Branch, NonlinearModel};
 use crate::params::{check, BogieParams};
 /// How to integrate.
@@ -117,6 +127,34 @@ pub fn simulate(
     law: ContactLaw,
     flange_width: f64,
 ) -> Result<Response> {
+    simulate_interruptible(
+        p,
+        speed,
+        x0,
+        dt,
+        n_steps,
+        method,
+        law,
+        flange_width,
+        &Interrupt::NEVER,
+    )
+}
+
+/// [`simulate`] that checks `interrupt` every [`integrate::CHECK_EVERY`] steps:
+/// [`BogieError::Interrupted`] (no partial response) when it asks to stop, else the same
+/// response as [`simulate`], bitwise.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_interruptible(
+    p: &BogieParams,
+    speed: &Speed,
+    x0: &[f64],
+    dt: f64,
+    n_steps: usize,
+    method: Method,
+    law: ContactLaw,
+    flange_width: f64,
+    interrupt: &Interrupt,
+) -> Result<Response> {
     p.validate()?;
     speed.check(n_steps)?;
     if x0.len() != 8 || x0.iter().any(|x| !x.is_finite()) {
@@ -142,16 +180,18 @@ pub fn simulate(
         let a = law::state_matrices_for(p, law)?.at(v);
         check::finite("the state matrix A(V) of eq 15", a.iter())?;
         return match method {
+            // The right-hand side of integrate::rk4_linear_run.
             Method::Rk4 => Ok(response(
-                integrate::rk4_linear_run(&a, x0, dt, n_steps)?,
+                integrate::rk4_run_interruptible(|_, x| Ok(a * x), x0, dt, n_steps, interrupt)?,
                 None,
             )),
             Method::Analytic => Ok(response(
-                integrate::analytic_run(&a, x0, dt, n_steps)?,
+                integrate::analytic_run_interruptible(&a, x0, dt, n_steps, interrupt)?,
                 None,
             )),
             Method::Dopri5(opts) => {
-                let (run, st) = dopri5_run(|_, x| Ok(a * x), x0, dt, n_steps, opts)?;
+                let (run, st) =
+                    dopri5_run_interruptible(|_, x| Ok(a * x), x0, dt, n_steps, opts, interrupt)?;
                 Ok(response(run, Some(st)))
             }
         };
@@ -159,13 +199,14 @@ pub fn simulate(
     let m = NonlinearModel::new(p, law, flange_width)?;
     match method {
         Method::Rk4 => {
-            let run = integrate::rk4_run(|t, x| m.rhs(speed.at(t, dt), x), x0, dt, n_steps)?;
+            let rhs = |t, x: &State| m.rhs(speed.at(t, dt), x);
+            let run = integrate::rk4_run_interruptible(rhs, x0, dt, n_steps, interrupt)?;
             Ok(response(run, None))
         }
         Method::Dopri5(opts) if m.has_kinks() => {
             // Each step holds both wheelsets' flange branches; steps end on the crossings
             // of y = -+ clearance.
-            let (run, st) = dopri5_switched(
+            let (run, st) = dopri5_switched_interruptible(
                 |t, x, s: [bool; 4]| {
                     let on = [Branch::of_signs([s[0], s[1]]), Branch::of_signs([s[2], s[3]])];
                     m.rhs_on(speed.at(t, dt), x, on)
@@ -175,11 +216,13 @@ pub fn simulate(
                 dt,
                 n_steps,
                 opts,
+                interrupt,
             )?;
             Ok(response(run, Some(st)))
         }
         Method::Dopri5(opts) => {
-            let (run, st) = dopri5_run(|t, x| m.rhs(speed.at(t, dt), x), x0, dt, n_steps, opts)?;
+            let rhs = |t, x: &State| m.rhs(speed.at(t, dt), x);
+            let (run, st) = dopri5_run_interruptible(rhs, x0, dt, n_steps, opts, interrupt)?;
             Ok(response(run, Some(st)))
         }
         Method::Analytic => Err(BogieError::argument(
@@ -187,5 +230,43 @@ pub fn simulate(
             "\"analytic\" with the nonlinear model",
             "\"rk4\" or \"dopri5\" (the analytic solution exists only for the linear model: simplified contact, linear creep law, no flange stiffness, a constant speed)",
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::HertzMethod;
+
+    #[test]
+    fn every_model_and_method_ends_with_interrupted_when_asked() {
+        let p = BogieParams::default();
+        let yes = || true;
+        let stop = Interrupt::new(&yes);
+        let x0 = [1e-3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let kalker = ContactLaw::kalker(HertzMethod::Exact);
+        let opts = Dopri5Options::default();
+        for (law, methods) in [
+            (
+                ContactLaw::SIMPLIFIED,
+                vec![Method::Rk4, Method::Analytic, Method::Dopri5(opts)],
+            ),
+            (kalker, vec![Method::Rk4, Method::Dopri5(opts)]),
+        ] {
+            for method in methods {
+                let run = simulate_interruptible(
+                    &p,
+                    &Speed::Constant(50.0),
+                    &x0,
+                    1e-3,
+                    100,
+                    method,
+                    law,
+                    0.0,
+                    &stop,
+                );
+                assert_eq!(run, Err(BogieError::Interrupted), "{method:?}, {law:?}");
+            }
+        }
     }
 }

@@ -1,0 +1,112 @@
+"""Ctrl-C (SIGINT) and other signals stop a long time response promptly.
+
+``simulate`` runs in Rust without the GIL; the core checks between chunks of steps whether
+a signal's Python handler raised, ends the run and raises that exception. Without the
+checks a signal waits until the run returns: tens of seconds for the runs below.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+import bogie_rs as br
+
+#: Most a run may take to stop after the signal, s (the promise: within 0.5 s).
+STOP_WITHIN = 0.5
+
+#: The runs: each lasts tens of seconds (16.7 million output steps of 0.1 ms, the most
+#: one call accepts, at a speed below the critical one so that the response stays in the
+#: model's range to the end).
+RUNS = {
+    "kalker rk4": "contact='kalker'",
+    "kalker dopri5": "contact='kalker', method='dopri5', rtol=1e-12, atol=1e-15",
+}
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child needs POSIX signals")
+@pytest.mark.parametrize("options", RUNS.values(), ids=list(RUNS))
+def test_ctrl_c_stops_a_long_simulation_within_half_a_second(tmp_path: Path, options: str) -> None:
+    # The child restores Python's Ctrl-C handler: a shell that starts the suite in the
+    # background (no job control) leaves SIGINT ignored, and children inherit that.
+    script = textwrap.dedent(
+        f"""
+        import signal
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        import bogie_rs as br
+        p = br.BogieParams()
+        print("started", flush=True)
+        try:
+            br.simulate(p, 50.0, 1670.0, 1e-4, {options})
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+        else:
+            print("finished", flush=True)
+        """
+    )
+    with subprocess.Popen(
+        [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, cwd=tmp_path
+    ) as proc:
+        try:
+            assert proc.stdout is not None
+            assert proc.stdout.readline().strip() == "started"
+            time.sleep(1.0)  # inside the run: it lasts tens of seconds
+            sent = time.monotonic()
+            proc.send_signal(signal.SIGINT)
+            line = proc.stdout.readline().strip()  # blocks until the child answers
+            elapsed = time.monotonic() - sent
+            proc.wait(timeout=30)
+        finally:
+            proc.kill()  # a child that ignored the signal would run on for a minute
+    assert line == "interrupted"
+    assert elapsed < STOP_WITHIN, f"took {elapsed:.2f} s to stop"
+
+
+class Alarm(Exception):
+    """What the test's SIGALRM handler raises."""
+
+
+def raise_alarm(signum: int, frame: object) -> None:
+    raise Alarm(f"signal {signum}")
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs signal.setitimer")
+def test_the_exception_a_signal_handler_raises_is_the_one_simulate_raises() -> None:
+    # Not only KeyboardInterrupt: whatever the handler raised ends the run and comes out
+    # of simulate, here after 0.3 s of a run of tens of seconds (in this process, whose
+    # main thread runs the test).
+    previous = signal.signal(signal.SIGALRM, raise_alarm)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        start = time.monotonic()
+        with pytest.raises(Alarm, match="signal"):
+            br.simulate(br.BogieParams(), 50.0, 1670.0, 1e-4, contact="kalker")
+        elapsed = time.monotonic() - start
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+    assert elapsed < 0.3 + STOP_WITHIN, f"took {elapsed:.2f} s to stop"
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs signal.setitimer")
+def test_a_handler_that_does_not_raise_lets_the_run_finish() -> None:
+    # A signal whose handler returns normally is no request to stop: the run ends at t_end
+    # with the same samples as one without the signal.
+    calls: list[int] = []
+    previous = signal.signal(signal.SIGALRM, lambda signum, frame: calls.append(signum))
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.02, 0.02)
+        sim = br.simulate(br.BogieParams(), 50.0, 30.0, 1e-4, contact="kalker")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+    assert calls, "the run ended before the first alarm"
+    quiet = br.simulate(br.BogieParams(), 50.0, 30.0, 1e-4, contact="kalker")
+    assert sim.status == 0 and sim.t.size == 300_001
+    assert (sim.y == quiet.y).all()
