@@ -170,6 +170,10 @@ def simulate(
     ``V(t)`` in every ``1/V`` term; the equations and the integrators' handling of the
     flange are in docs/model.md, "The nonlinear model in the time domain".
 
+    Ctrl-C stops a run within about 0.1 s: the core checks for a signal between chunks of
+    steps and raises :class:`KeyboardInterrupt` (or the exception that another signal's
+    handler raised) without a partial result; a run that is not stopped is not changed.
+
     Parameters
     ----------
     params : BogieParams
@@ -242,6 +246,8 @@ def simulate(
         (``status`` -1, ``message`` why) and its ``time`` the time of that sample, s.
     ConvergenceError
         ``"dopri5"`` reached ``max_steps``.
+    KeyboardInterrupt
+        Ctrl-C (SIGINT) during the run.
     """
     p = _checks.params(params)
     kind, speed_values = _speed_kind(V)
