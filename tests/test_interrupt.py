@@ -1,4 +1,5 @@
-"""Ctrl-C (SIGINT) and other signals stop a long time response promptly.
+"""Ctrl-C (SIGINT) and other signals stop a long time response (and its contact history)
+promptly.
 
 ``simulate`` runs in Rust without the GIL; the core checks between chunks of steps whether
 a signal's Python handler raised, ends the run and raises that exception. Without the
@@ -87,6 +88,23 @@ def test_the_exception_a_signal_handler_raises_is_the_one_simulate_raises() -> N
         start = time.monotonic()
         with pytest.raises(Alarm, match="signal"):
             br.simulate(br.BogieParams(), 50.0, 1670.0, 1e-4, contact="kalker")
+        elapsed = time.monotonic() - start
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+    assert elapsed < 0.3 + STOP_WITHIN, f"took {elapsed:.2f} s to stop"
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs signal.setitimer")
+def test_a_signal_stops_contact_history_too() -> None:
+    # One million samples of contact: about 15 s of work without the checks.
+    sim = br.simulate(br.BogieParams(), 50.0, 100.0, 1e-4)
+    previous = signal.signal(signal.SIGALRM, raise_alarm)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        start = time.monotonic()
+        with pytest.raises(Alarm, match="signal"):
+            br.contact_history(sim)
         elapsed = time.monotonic() - start
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
