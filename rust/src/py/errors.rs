@@ -64,8 +64,9 @@ where
 /// [`run`] for a computation that checks an [`Interrupt`]: `f` gets the one that asks the
 /// interpreter whether a signal arrived. When the signal's Python handler raised (Ctrl-C:
 /// `KeyboardInterrupt`), the computation ends at its next check with
-/// [`BogieError::Interrupted`] and that exception is raised. Every binding whose work can
-/// last longer than a fraction of a second goes through here.
+/// [`BogieError::Interrupted`] and that exception is raised (an `Interrupted` of another
+/// origin is a `KeyboardInterrupt`, [`to_pyerr`]). Every binding whose work can last
+/// longer than a fraction of a second goes through here.
 pub fn run_interruptible<T, F>(py: Python<'_>, f: F) -> PyResult<T>
 where
     F: Ungil + Send + FnOnce(&Interrupt) -> crate::error::Result<T>,
@@ -74,15 +75,12 @@ where
     let signals = Signals::new();
     let stop = || signals.stop_requested();
     let outcome = run_caught(py, || f(&Interrupt::new(&stop)))?;
-    match outcome {
-        Ok(value) => Ok(value),
-        Err(BogieError::Interrupted) => Err(signals.raised().take().unwrap_or_else(|| {
-            // Not reached through `stop`, which keeps the handler's exception; a
-            // computation that made up its own interrupt.
-            to_pyerr(BogieError::Interrupted)
-        })),
-        Err(e) => Err(to_pyerr(e)),
+    // The handler's exception wins even over a result: a computation that went on after
+    // its interrupt said stop must not swallow the Ctrl-C.
+    if let Some(err) = signals.raised().take() {
+        return Err(err);
     }
+    outcome.map_err(to_pyerr)
 }
 
 /// Least time between two visits of [`Signals`] to the interpreter. Taking the GIL back
