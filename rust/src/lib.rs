@@ -26,6 +26,7 @@ pub mod eigen;
 pub mod error;
 pub mod hopf;
 pub mod integrate;
+pub mod interrupt;
 pub mod linalg;
 pub mod model;
 pub mod nonlinear;
