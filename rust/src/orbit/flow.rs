@@ -18,7 +18,10 @@
 //! the step), the step goes there on the old branch and on from there on the new one, so
 //! that every stage sees one smooth piece and the scheme keeps its fourth order. The flange
 //! force is continuous at the kink, so the derivatives need no jump there (the saltation
-//! matrix is the identity).
+//! matrix is the identity); what the tangents leave out at a cut is the dependence of the
+//! cut's position on the state, whose effect vanishes with the scheme's local error (the two
+//! pieces' slopes agree on the switching surface): the derivatives at a cut are those of the
+//! discrete map to that order, not to rounding.
 
 use nalgebra::SMatrix;
 
@@ -324,13 +327,17 @@ mod tests {
     /// The tangents are the derivatives of the discrete map: each column against central
     /// differences of `run` (a step of 1e-6 relative: truncation ~1e-12 and rounding ~1e-10
     /// of the column; the Jacobian's own differences add ~1e-9), on a span that crosses
-    /// the smoothed flange and, with the exact dead band, the kinks.
+    /// the smoothed flange and, with the exact dead band, the kinks. At the kinks the
+    /// tangents leave out the cuts' movement (module docs), of the order of the local
+    /// error: measured, 2.3e-5 of the first column with 40 steps of 2 ms and 1.5e-6 with 80
+    /// (fourth order); with the 160 steps here at most 5.7e-7 of any column, the
+    /// differences' own error included, which the bound 1e-5 holds with a margin.
     #[test]
     fn tangents_are_the_derivatives_of_the_discrete_map() {
         let x0 = State::from_column_slice(&[8.5e-3, 7e-3, 1e-3, -1e-3, 0.0, 0.15, 0.01, 0.02]);
         let (v, tau) = (65.0, 0.08);
-        let n = uniform(40);
-        for width in [1e-3, 0.0] {
+        for (width, steps) in [(1e-3, 40), (0.0, 160)] {
+            let n = uniform(steps);
             let m = model(width);
             let flow = Flow::new(&m, v, (1e-2, 0.2));
             let (_, z) = flow.run_with_tangents(&x0, tau, &n).unwrap();
