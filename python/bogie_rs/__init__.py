@@ -57,11 +57,19 @@ from .model import (
 from .optimise import optimise
 from .params import PARAMETERS, BogieParams, ParameterInfo
 from .plotting import (  # matplotlib is imported only when a plot function is called
+    plot_bifurcation_diagram,
     plot_eigenvalues,
     plot_mode_shape,
     plot_sensitivities,
     plot_stability_map,
     plot_time_history,
+)
+from .results import orbit as _orbit
+from .results.bifurcation import (
+    BifurcationDiagram,
+    NonlinearCriticalSpeed,
+    PeriodicOrbit,
+    SpecialPoint,
 )
 from .results.comparison import ModelComparison
 from .results.contact import ContactPatch
@@ -76,11 +84,14 @@ from .simulate import DEFAULT_X0, contact_history, simulate
 from .tracking import track_modes
 from .uncertainty import monte_carlo
 
+_orbit.use_simulate(simulate)  # for PeriodicOrbit.simulation(): the results compute nothing
+
 __all__ = [
     "DEFAULT_X0",
     "PARAMETERS",
     "STATE_NAMES",
     "STATE_UNITS",
+    "BifurcationDiagram",
     "BogieParams",
     "ContactHistory",
     "ContactPatch",
@@ -96,14 +107,17 @@ __all__ = [
     "ModelComparison",
     "MonteCarloResult",
     "NonFiniteError",
+    "NonlinearCriticalSpeed",
     "NumericalError",
     "OptimisationResult",
     "ParameterInfo",
+    "PeriodicOrbit",
     "Probability",
     "Sensitivities",
     "SensitivityError",
     "SensitivityRow",
     "Simulation",
+    "SpecialPoint",
     "StabilityAnalysis",
     "StabilityMap",
     "SystemMatrices",
@@ -127,6 +141,7 @@ __all__ = [
     "monte_carlo",
     "mu_from_contact",
     "optimise",
+    "plot_bifurcation_diagram",
     "plot_eigenvalues",
     "plot_mode_shape",
     "plot_sensitivities",

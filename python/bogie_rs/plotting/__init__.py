@@ -1,6 +1,6 @@
 """Plots of the paper's figures: time histories (2-3), eigenvalues over speed (4), the
-critical mode shape, sensitivities and stability maps (5-10), with matplotlib (the
-optional ``plot`` extra).
+critical mode shape, sensitivities, stability maps (5-10) and the bifurcation diagram of
+nonlinear hunting, with matplotlib (the optional ``plot`` extra).
 
 Every plot function draws one panel: it takes the data first, options as keywords, an
 optional ``ax=`` to draw into (default: a new figure from ``matplotlib.pyplot``), and
@@ -15,6 +15,7 @@ without it; a plot call without matplotlib raises an ``ImportError`` that names 
 """
 
 from .bars import LOWERS_COLOUR, RAISES_COLOUR, plot_mode_shape, plot_sensitivities
+from .bifurcation import SPECIAL_MARKERS, plot_bifurcation_diagram
 from .contours import MAP_STABLE_COLOUR, MAP_UNSTABLE_COLOUR, plot_stability_map
 from .eigen import STABLE_COLOUR, plot_eigenvalues
 from .history import plot_time_history
@@ -24,7 +25,9 @@ __all__ = [
     "MAP_STABLE_COLOUR",
     "MAP_UNSTABLE_COLOUR",
     "RAISES_COLOUR",
+    "SPECIAL_MARKERS",
     "STABLE_COLOUR",
+    "plot_bifurcation_diagram",
     "plot_eigenvalues",
     "plot_mode_shape",
     "plot_sensitivities",
