@@ -5,6 +5,8 @@
     bogie-rs map --x AXIS --y AXIS [SOURCE] [LAW] [--v-max V] [--out FILE] [--json]
     bogie-rs simulate --speed V [--t-end T] [--dt DT] [--method M] [SOURCE] [LAW]
                       [--x0 STATE | --offset Y] [--out FILE] [--plot FILE] [--json]
+    bogie-rs nonlinear [--v-min V] [--v-max V] [--method M] [--flange-width W] [SOURCE]
+                       [LAW] [--plot FILE] [--json]
     bogie-rs sensitivities [SOURCE] [LAW] [--v-max V] [--top N] [--json]
     bogie-rs optimise --bound NAME:LO:HI [--bound ...] [SOURCE] [LAW] [--json]
     bogie-rs params [SOURCE] [--default]

@@ -114,7 +114,11 @@ def add_source(parser: argparse.ArgumentParser, speed_hint: str) -> None:
     parser.set_defaults(speed_hint=speed_hint)
 
 
-def add_law(parser: argparse.ArgumentParser, contact_help: str | None = None) -> None:
+def add_law(
+    parser: argparse.ArgumentParser,
+    contact_help: str | None = None,
+    creep_law_help: str | None = None,
+) -> None:
     """``--contact``, ``--hertz``, ``--creepage``, ``--creep-law``, ``--k-a`` and ``--k-s``.
 
     Parameters
@@ -123,6 +127,8 @@ def add_law(parser: argparse.ArgumentParser, contact_help: str | None = None) ->
         The command's parser.
     contact_help : str or None
         The help of ``--contact`` where it differs from the linear analyses'.
+    creep_law_help : str or None
+        The help of ``--creep-law`` where it differs from the linear analyses'.
     """
     parser.add_argument(
         "--contact",
@@ -149,7 +155,8 @@ def add_law(parser: argparse.ArgumentParser, contact_help: str | None = None) ->
         "--creep-law",
         default="linear",
         metavar="{linear,she,polach}",
-        help="creep-force law: linear (default), she (Shen-Hedrick-Elkins) or polach; a "
+        help=creep_law_help
+        or "creep-force law: linear (default), she (Shen-Hedrick-Elkins) or polach; a "
         "linear analysis takes its slope at zero creepage",
     )
     parser.add_argument(

@@ -6,12 +6,32 @@ from __future__ import annotations
 import argparse
 
 from .. import __version__
-from . import critical_speed, eigen, map, optimise, paper, params, sensitivities, simulate
+from . import (
+    critical_speed,
+    eigen,
+    map,
+    nonlinear,
+    optimise,
+    paper,
+    params,
+    sensitivities,
+    simulate,
+)
 from .options import parameter_help
 
 __all__ = ["COMMANDS", "build_parser"]
 
-COMMANDS = (critical_speed, eigen, map, simulate, params, sensitivities, optimise, paper)
+COMMANDS = (
+    critical_speed,
+    eigen,
+    map,
+    simulate,
+    nonlinear,
+    params,
+    sensitivities,
+    optimise,
+    paper,
+)
 """The command modules, each with ``add_command`` and ``run``, in the order of ``--help``."""
 
 
@@ -27,8 +47,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="bogie-rs",
         description="Hunting stability of a two-axle railway bogie (the 4-DOF model of Sen "
-        "2021):\ncritical speeds, eigenvalues, stability maps, time responses, sensitivities, "
-        "optimisation.\nSpeeds in m/s (text output adds km/h), parameters in SI units.",
+        "2021):\ncritical speeds, eigenvalues, stability maps, time responses, nonlinear "
+        "hunting,\nsensitivities, optimisation.\nSpeeds in m/s (text output adds km/h), "
+        "parameters in SI units.",
         epilog=parameter_help(),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
