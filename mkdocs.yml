@@ -40,6 +40,7 @@ nav:
       - Stability: api/stability.md
       - Maps: api/maps.md
       - Simulation: api/simulation.md
+      - Nonlinear hunting: api/hunting.md
       - Contact: api/contact.md
       - Sensitivities: api/sensitivities.md
       - Optimisation and uncertainty: api/optimisation.md
