@@ -96,7 +96,7 @@ def test_orbit_of_a_row(diagram: br.BifurcationDiagram) -> None:
 def test_orbit_out_of_range_names_the_row(diagram: br.BifurcationDiagram, i: int) -> None:
     with pytest.raises(IndexError, match=rf"orbit\({i}\)") as info:
         diagram.orbit(i)
-    assert str(len(diagram)) in str(info.value)
+    assert str(len(diagram) - 1) in str(info.value)  # the last row
 
 
 @pytest.mark.parametrize("i", [1.0, "1", True, None])
@@ -170,7 +170,8 @@ def assert_same_diagram(a: br.BifurcationDiagram, b: br.BifurcationDiagram) -> N
         if x is not None:
             assert np.array_equal(bits(x), bits(y)), key
     assert a.special_points == b.special_points
-    assert a.linear_speed == b.linear_speed and a.v_range == b.v_range
+    assert bits(np.array(a.linear_speed)) == bits(np.array(b.linear_speed))  # NaN too
+    assert a.v_range == b.v_range
     assert (a.steps, a.hopf_types, a.params) == (b.steps, b.hopf_types, b.params)
     assert (a.contact, a.hertz, a.creepage, a.creep_law) == (
         b.contact,
@@ -497,3 +498,16 @@ def test_diagram_summary_numbers(diagram: br.BifurcationDiagram) -> None:
         assert g6(s[1]) in cells.text  # the table of special points
     orbit = diagram.orbit(3)
     assert g6(d["speed"][3]) in repr(orbit) and g6(1.0 / d["period"][3]) in repr(orbit)
+
+
+def test_a_diagram_without_orbits(tmp_path: Path) -> None:
+    d = diagram_dict()
+    empty = {k: v[:0] for k, v in d.items() if isinstance(v, np.ndarray) and k != "hopf_speeds"}
+    core = {**d, **empty, "special": [], "hopf_type": [], "linear_speed": math.nan}
+    g = br.BifurcationDiagram.from_core(core, params=PARAMS, **LAW)
+    assert len(g) == 0 and g.branches == 0 and g.hopf_type == "" and g.max_multiplier.size == 0
+    g.save(tmp_path / "e.npz")
+    loaded = br.BifurcationDiagram.load(tmp_path / "e.npz")
+    assert_same_diagram(loaded, g)
+    with pytest.raises(IndexError, match=r"orbit\(0\)"):
+        loaded.orbit(0)

@@ -342,7 +342,8 @@ class BifurcationDiagram(_display.Displayed):
         n = len(self)
         k = int(i)
         if not -n <= k < n:
-            raise IndexError(f"orbit({k}): row {k} is out of range for {n} points (0 .. {n - 1})")
+            rows = f"rows 0 .. {n - 1}" if n else "no rows"
+            raise IndexError(f"orbit({k}): row {k} is out of range: the diagram has {rows}")
         k %= n
         amp = np.asarray(self.amplitude[k], dtype=np.float64)
         return PeriodicOrbit(
@@ -510,7 +511,7 @@ class BifurcationDiagram(_display.Displayed):
         rows = [
             d.Row("points", str(n)),
             d.Row("branches", str(self.branches)),
-            d.Row("speed", d.array_span(speed), "m/s", key="V"),
+            d.Row("speed", d.array_span(speed) if n else "no points", "m/s", key="V"),
             d.Row("stable", d.count(int(stable.sum()), n), brief=False),
             d.Row("peak |y_f|", d.array_span(amp[:, 0]) if n else "no points", "m", key="y_f"),
             d.Row("Hopf type", self.hopf_type or "none", key="hopf"),

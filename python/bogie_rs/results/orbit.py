@@ -67,8 +67,16 @@ def use_simulate(func: SimulateFunction) -> None:
     _SIMULATE[:] = [func]
 
 
-def checked_law(contact: str, hertz: str, creepage: str, creep_law: object) -> tuple[Any, ...]:
-    """The contact law, checked as the API checks it, with ``creep_law`` as a CreepLaw."""
+def checked_law(
+    contact: str, hertz: str, creepage: str, creep_law: object
+) -> tuple[str, str, str, CreepLaw]:
+    """The contact law, checked as the API checks it, with ``creep_law`` as a CreepLaw.
+
+    Returns
+    -------
+    tuple
+        ``(contact, hertz, creepage, creep_law)``.
+    """
     contact, hertz = _checks.contact_law(contact, hertz)
     return contact, hertz, _checks.creepage(creepage), CreepLaw.of(creep_law)
 
@@ -76,6 +84,7 @@ def checked_law(contact: str, hertz: str, creepage: str, creep_law: object) -> t
 def law_rows(
     contact: str, hertz: str, creepage: str, creep_law: CreepLaw, width: float, p: BogieParams
 ) -> list[_display.Row]:
+    """The summary rows of the contact law, the flange width (m) and the parameter set."""
     d = _display
     return [
         d.Row("contact", d.contact(contact, hertz, creepage, creep_law)),
@@ -87,6 +96,8 @@ def law_rows(
 def law_dict(
     contact: str, hertz: str, creepage: str, creep_law: CreepLaw, width: float
 ) -> dict[str, Any]:
+    """Plain data of the contact law: ``contact``, ``hertz`` (``None`` for the simplified
+    contact), ``creepage``, ``creep_law`` (:meth:`CreepLaw.to_dict`), ``flange_width_m``."""
     return {
         "contact": contact,
         "hertz": hertz if contact == "kalker" else None,
