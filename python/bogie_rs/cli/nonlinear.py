@@ -205,6 +205,8 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         import matplotlib.pyplot as plt
 
+        if result.diagram is None:
+            raise ValueError(f"--plot {args.plot}: the continuation returned no diagram")
         ax = result.diagram.plot()
         ax.figure.savefig(args.plot)
         plt.close(ax.figure)
