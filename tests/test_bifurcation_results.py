@@ -172,7 +172,8 @@ def assert_same_diagram(a: br.BifurcationDiagram, b: br.BifurcationDiagram) -> N
     assert a.special_points == b.special_points
     assert bits(np.array(a.linear_speed)) == bits(np.array(b.linear_speed))  # NaN too
     assert a.v_range == b.v_range
-    assert (a.steps, a.hopf_types, a.params) == (b.steps, b.hopf_types, b.params)
+    assert np.array_equal(a.steps, b.steps) and a.steps.dtype == b.steps.dtype
+    assert (a.hopf_types, a.params) == (b.hopf_types, b.params)
     assert (a.contact, a.hertz, a.creepage, a.creep_law) == (
         b.contact,
         b.hertz,

@@ -82,7 +82,7 @@ def test_the_options_reach_the_call(stand_in: StandIn, capsys: pytest.CaptureFix
     assert kwargs == {
         "method": "continuation",
         "v_range": (40.5, 80.25),
-        "flange_width": 1e-4,
+        "flange_width": 0.0,
         "contact": "kalker",
         "hertz": "exact",
         "creepage": "paper",
@@ -90,13 +90,13 @@ def test_the_options_reach_the_call(stand_in: StandIn, capsys: pytest.CaptureFix
     }
     argv = ["--v-min", "41", "--v-max", "79", "--method", "sweep", "--contact", "simplified"]
     argv += ["--creep-law", "polach", "--k-a", "0.6", "--k-s", "0.3", "--creepage", "classical"]
-    code, _, err = run(capsys, *argv, "--flange-width", "0")
+    code, _, err = run(capsys, *argv, "--flange-width", "2e-4")
     assert code == 0, err
     kwargs = stand_in.calls[-1][1]
     assert kwargs["method"] == "sweep" and kwargs["v_range"] == (41.0, 79.0)
     assert kwargs["contact"] == "simplified" and kwargs["creepage"] == "classical"
     assert kwargs["creep_law"] == br.CreepLaw("polach", k_a=0.6, k_s=0.3)
-    assert kwargs["flange_width"] == 0.0
+    assert kwargs["flange_width"] == 2e-4
     code, _, _ = run(capsys, "--v-min", "41", "--v-max", "79", "--hertz", "shabana")
     assert code == 0 and stand_in.calls[-1][1]["hertz"] == "shabana"
 

@@ -56,6 +56,7 @@ from .model import (
 )
 from .optimise import optimise
 from .params import PARAMETERS, BogieParams, ParameterInfo
+from .periodic import bifurcation_diagram, nonlinear_critical_speed, periodic_orbit
 from .plotting import (  # matplotlib is imported only when a plot function is called
     plot_bifurcation_diagram,
     plot_eigenvalues,
@@ -122,6 +123,7 @@ __all__ = [
     "StabilityMap",
     "SystemMatrices",
     "__version__",
+    "bifurcation_diagram",
     "compare_models",
     "contact_history",
     "contact_patch",
@@ -140,7 +142,9 @@ __all__ = [
     "modal_properties",
     "monte_carlo",
     "mu_from_contact",
+    "nonlinear_critical_speed",
     "optimise",
+    "periodic_orbit",
     "plot_bifurcation_diagram",
     "plot_eigenvalues",
     "plot_mode_shape",

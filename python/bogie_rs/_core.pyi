@@ -7,6 +7,8 @@ public Python API instead of calling these directly: it validates arguments and 
 clearer errors.
 """
 
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
@@ -20,6 +22,7 @@ __all__ = [
     "NumericalError",
     "__version__",
     "_force_panic",
+    "bifurcation_diagram",
     "check_params",
     "contact_history",
     "contact_patch",
@@ -33,6 +36,7 @@ __all__ = [
     "linearised_creep",
     "mode_shape",
     "param_table",
+    "periodic_orbit",
     "saturated_creep",
     "sensitivities",
     "simd_kernels",
@@ -214,6 +218,50 @@ def simulate(
     speed_kind "constant" (values [V]), "ramp" ([v_start, v_end, rate]) or "samples" (the
     n_steps + 1 speeds). status 0: reached t_end, m = n_steps + 1; -1: left the model's
     range, m <= n_steps, message says why and when."""
+
+def periodic_orbit(
+    params: npt.NDArray[np.float64],
+    contact: tuple[str, str, str, str, float, float],
+    flange_width: float,
+    v: float,
+    guess: npt.NDArray[np.float64],
+    period: float,
+    steps: int,
+    max_steps: int,
+    local_tol: float,
+    segments: int,
+    tol: float,
+    max_iterations: int,
+) -> dict[str, Any]:
+    """The periodic orbit at speed v near the state guess with period about period (s): a
+    dict of speed, period, state0 (8,), amplitude (4,) (peak |y_f|, |y_r|, |psi_f|,
+    |psi_r|), multipliers (7,) complex (nontrivial, by decreasing modulus), trivial,
+    stable, steps, mesh (the steps in fractions of the period), iterations, residual."""
+
+def bifurcation_diagram(
+    params: npt.NDArray[np.float64],
+    contact: tuple[str, str, str, str, float, float],
+    flange_width: float,
+    v_min: float,
+    v_max: float,
+    steps: int,
+    max_steps: int,
+    local_tol: float,
+    segments: int,
+    tol: float,
+    max_iterations: int,
+    start_amplitude: float,
+    ds: float,
+    ds_min: float,
+    ds_max: float,
+    max_points: int,
+    max_lateral: float,
+) -> dict[str, Any]:
+    """The bifurcation diagram over (v_min, v_max): per point speed, period, state0 (n, 8),
+    amplitude (n, 4), multipliers (n, 7) complex, trivial (n,) complex, stable, branch,
+    steps; special ((kind, speed, row, amplitude, branch) tuples), hopf_speeds,
+    linear_speed, hopf_type and branch_end (one per branch), v_range and nonlinear_speed
+    ((speed, row, amplitude, frequency) or None)."""
 
 def simd_kernels() -> str:
     """The Rust kernels in use: "avx2" or "portable" (no AVX2, or BOGIE_RS_PORTABLE set)."""

@@ -29,7 +29,7 @@ METHODS = ("continuation", "ramp", "sweep")
 """The ways of finding V_nl (``method=`` of :func:`bogie_rs.nonlinear_critical_speed`)."""
 DEFAULT_RANGE = (0.5, 1.5)
 """The default speed range, as fractions of the linear critical speed V_cr."""
-DEFAULT_FLANGE_WIDTH = 1e-4
+DEFAULT_FLANGE_WIDTH = 0.0
 """The default smoothing width of the flange law, m (that of the nonlinear-hunting
 functions)."""
 
@@ -208,8 +208,10 @@ def run(args: argparse.Namespace) -> int:
         if result.diagram is None:
             raise ValueError(f"--plot {args.plot}: the continuation returned no diagram")
         ax = result.diagram.plot()
-        ax.figure.savefig(args.plot)
-        plt.close(ax.figure)
+        figure = ax.get_figure(root=True)
+        assert figure is not None  # an Axes drawn by plot() lies on a figure
+        figure.savefig(args.plot)
+        plt.close(figure)
     if args.json:
         data = result.to_dict()
         params = data.pop("params")

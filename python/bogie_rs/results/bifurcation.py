@@ -145,8 +145,8 @@ class BifurcationDiagram(_display.Displayed):
     branch: np.ndarray
     """The branch each point is on, int64, shape (n,): 0, 1, ... in the order the branches
     were followed."""
-    steps: int
-    """RK4 steps per period of every orbit."""
+    steps: np.ndarray
+    """RK4 steps per period of each orbit (n,): the length of the mesh adapted to it."""
     special_points: tuple[SpecialPoint, ...]
     """The special points found, in the order the core found them."""
     hopf_speeds: np.ndarray
@@ -168,12 +168,16 @@ class BifurcationDiagram(_display.Displayed):
     """The reading of the creepages of eq 5."""
     creep_law: CreepLaw = field(default_factory=lambda: CreepLaw("she"))
     """The creep-force law of each wheel."""
-    flange_width: float = 1e-4
+    flange_width: float = 0.0
     """Smoothing width of the flange law, m."""
     iterations: np.ndarray | None = None
     """Newton iterations of each orbit, shape (n,), where the core recorded them."""
     residual: np.ndarray | None = None
     """Shooting residual of each orbit, shape (n,), where the core recorded it."""
+    nonlinear: tuple[float, float, float] | None = None
+    """The nonlinear critical speed read from the branches, ``(speed, amplitude,
+    frequency)`` (m/s, peak ``|y_f|`` in m, Hz): the lowest speed of a stable orbit, a fold
+    next to a stable point giving its interpolated speed; None if no orbit is stable."""
 
     def __len__(self) -> int:
         return int(np.shape(self.speed)[0])
@@ -220,7 +224,8 @@ class BifurcationDiagram(_display.Displayed):
         d : mapping
             n points: ``speed`` (n,) m/s, ``period`` (n,) s, ``state0`` (n, 8),
             ``amplitude`` (n, 4), ``multipliers`` (n, 7) complex, ``trivial`` (n,)
-            complex, ``stable`` (n,) bool, ``branch`` (n,) int, ``steps``, ``special``
+            complex, ``stable`` (n,) bool, ``branch`` (n,) int, ``steps`` (n,) int (or one
+            count for every point), ``special``
             (``(kind, speed, row, amplitude, branch)`` tuples), ``hopf_speeds`` (m/s),
             ``linear_speed`` (m/s), ``hopf_type`` (one per branch), ``v_range`` (m/s);
             optionally ``iterations`` and ``residual`` (n,).
@@ -248,7 +253,10 @@ class BifurcationDiagram(_display.Displayed):
             for key, dtype in (("iterations", np.int64), ("residual", np.float64))
             if key in d
         }
+        found = d.get("nonlinear_speed")
+        nonlinear = None if found is None else (float(found[0]), float(found[2]), float(found[3]))
         diagram = cls(
+            nonlinear=nonlinear,
             speed=np.asarray(d["speed"], dtype=np.float64),
             period=np.asarray(d["period"], dtype=np.float64),
             state0=np.asarray(d["state0"], dtype=np.float64),
@@ -257,7 +265,9 @@ class BifurcationDiagram(_display.Displayed):
             trivial=np.asarray(d["trivial"], dtype=np.complex128),
             stable=np.asarray(d["stable"], dtype=np.bool_),
             branch=np.asarray(d["branch"], dtype=np.int64),
-            steps=int(d["steps"]),
+            steps=np.broadcast_to(
+                np.asarray(d["steps"], dtype=np.int64), np.shape(d["speed"])
+            ).copy(),
             special_points=special,
             hopf_speeds=np.asarray(d["hopf_speeds"], dtype=np.float64),
             linear_speed=float(d["linear_speed"]),
@@ -287,6 +297,7 @@ class BifurcationDiagram(_display.Displayed):
             "trivial": (n,),
             "stable": (n,),
             "branch": (n,),
+            "steps": (n,),
         }
         if self.iterations is not None:
             shapes["iterations"] = (n,)
@@ -305,8 +316,8 @@ class BifurcationDiagram(_display.Displayed):
         unknown = [h for h in self.hopf_types if h not in HOPF_TYPES]
         if unknown:
             return f"unknown Hopf type {unknown[0]!r}: expected one of {HOPF_TYPES}"
-        if self.steps < 1:
-            return f"steps = {self.steps}, expected >= 1"
+        if n and np.asarray(self.steps).min() < 1:
+            return f"steps has {int(np.asarray(self.steps).min())}, expected >= 1 per orbit"
         for sp in self.special_points:
             if sp.kind not in SPECIAL_KINDS:
                 return f"unknown special point {sp.kind!r}: expected one of {SPECIAL_KINDS}"
@@ -354,7 +365,7 @@ class BifurcationDiagram(_display.Displayed):
             multipliers=np.array(self.multipliers[k], dtype=np.complex128),
             trivial_multiplier=complex(self.trivial[k]),
             stable=bool(self.stable[k]),
-            steps=int(self.steps),
+            steps=int(self.steps[k]),
             iterations=0 if self.iterations is None else int(self.iterations[k]),
             residual=math.nan if self.residual is None else float(self.residual[k]),
             params=self.params,
@@ -412,7 +423,7 @@ class BifurcationDiagram(_display.Displayed):
             "stable": [bool(s) for s in self.stable],
             "branch": [int(b) for b in self.branch],
             "max_multiplier": self.max_multiplier.tolist(),
-            "steps": int(self.steps),
+            "steps": [int(n) for n in self.steps],
             "special_points": [sp.to_dict() for sp in self.special_points],
             "hopf_speeds_m_s": np.asarray(self.hopf_speeds, dtype=np.float64).tolist(),
             "linear_speed_m_s": float(self.linear_speed),
@@ -518,7 +529,11 @@ class BifurcationDiagram(_display.Displayed):
             *d.speed_rows("linear V_cr", self.linear_speed, key="V_cr"),
             d.Row("special points", found or "none", key="special"),
             d.Row("v_range", d.span(*self.v_range), "m/s", brief=False),
-            d.Row("RK4 steps per period", str(self.steps), brief=False),
+            d.Row(
+                "RK4 steps per period",
+                f"{int(np.min(self.steps))}-{int(np.max(self.steps))}" if len(self) else "-",
+                brief=False,
+            ),
             *law_rows(
                 self.contact,
                 self.hertz,
@@ -572,7 +587,7 @@ class NonlinearCriticalSpeed(_display.Displayed):
     """The reading of the creepages of eq 5."""
     creep_law: CreepLaw = field(default_factory=lambda: CreepLaw("she"))
     """The creep-force law of each wheel."""
-    flange_width: float = 1e-4
+    flange_width: float = 0.0
     """Smoothing width of the flange law, m."""
 
     def __post_init__(self) -> None:

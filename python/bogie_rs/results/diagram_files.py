@@ -56,6 +56,8 @@ def npz_contents(d: BifurcationDiagram) -> dict[str, Any]:
         extra["iterations"] = np.asarray(d.iterations, dtype=np.int64)
     if d.residual is not None:
         extra["residual"] = np.asarray(d.residual, dtype=np.float64)
+    if d.nonlinear is not None:
+        extra["nonlinear"] = np.array(d.nonlinear, dtype=np.float64)
     return {
         "speed": d.speed,
         "period": d.period,
@@ -71,7 +73,7 @@ def npz_contents(d: BifurcationDiagram) -> dict[str, Any]:
         "special_row": np.array([s.row for s in sp], dtype=np.int64),
         "special_amplitude": np.array([s.amplitude for s in sp], dtype=np.float64),
         "special_branch": np.array([s.branch for s in sp], dtype=np.int64),
-        "steps": np.int64(d.steps),
+        "steps": np.asarray(d.steps, dtype=np.int64),
         "linear_speed": float(d.linear_speed),
         "hopf_types": np.array(d.hopf_types, dtype=np.str_),
         "v_range": np.array(d.v_range, dtype=np.float64),
@@ -123,6 +125,11 @@ def read_fields(path: Path) -> dict[str, Any]:
         fields["iterations"] = _typed(data, "iterations", 1, "iu", np.int64, path)
     if "residual" in data:
         fields["residual"] = _files.vector(data["residual"], "residual", path, WHAT)
+    if "nonlinear" in data:
+        found = _files.vector(data["nonlinear"], "nonlinear", path, WHAT)
+        if found.shape != (3,):
+            raise ValueError(f"{path}: not {WHAT}: 'nonlinear' must hold 3 values")
+        fields["nonlinear"] = (float(found[0]), float(found[1]), float(found[2]))
     kinds = _strings(data, "special_kind", path)
     columns = [
         _files.vector(data["special_speed"], "special_speed", path, WHAT),
@@ -140,8 +147,8 @@ def read_fields(path: Path) -> dict[str, Any]:
     if v_range.shape != (2,):
         raise ValueError(f"{path}: not {WHAT}: 'v_range' must hold 2 speeds")
     steps = data["steps"]
-    if steps.ndim != 0 or steps.dtype.kind not in "iu":
-        raise ValueError(f"{path}: not {WHAT}: 'steps' is not an integer")
+    if steps.ndim != 1 or steps.dtype.kind not in "iu":
+        raise ValueError(f"{path}: not {WHAT}: 'steps' is not an integer per orbit")
     creepage, law = law_files.from_npz(data, path, WHAT)
     try:
         contact, hertz = _checks.contact_law(
@@ -150,7 +157,7 @@ def read_fields(path: Path) -> dict[str, Any]:
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{path}: invalid metadata: {exc}") from None
     fields.update(
-        steps=int(steps),
+        steps=np.asarray(steps, dtype=np.int64),
         linear_speed=_files.real(data, "linear_speed", path, WHAT),
         hopf_types=tuple(_strings(data, "hopf_types", path)),
         v_range=(float(v_range[0]), float(v_range[1])),

@@ -153,7 +153,7 @@ class PeriodicOrbit(_display.Displayed):
     """The reading of the creepages of eq 5: ``"paper"`` or ``"classical"``."""
     creep_law: CreepLaw = field(default_factory=lambda: CreepLaw("she"))
     """The creep-force law of each wheel."""
-    flange_width: float = 1e-4
+    flange_width: float = 0.0
     """Smoothing width of the flange law, m (0: the exact dead band)."""
 
     @property
