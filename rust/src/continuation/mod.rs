@@ -475,3 +475,175 @@ pub fn bifurcation_diagram(
         .sort_by(|a, b| a.branch.cmp(&b.branch).then(a.row.cmp(&b.row)));
     Ok(diagram)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::HertzMethod;
+    use crate::params::BogieParams;
+
+    fn flanged() -> BogieParams {
+        BogieParams {
+            flange_stiffness: 1.46e7,
+            ..BogieParams::default()
+        }
+    }
+
+    fn never() -> Result<()> {
+        Ok(())
+    }
+
+    /// The default bogie with Kalker's contact, SHE's law and the flange: the branch leaves
+    /// the Hopf point at the linearised model's critical speed (two independent
+    /// computations: the Hopf pencil, and orbits of 1-4 um extrapolated to zero amplitude)
+    /// to 1e-8 relative, every orbit's trivial multiplier is within 1e-6 of 1, the small
+    /// orbits lie above V_cr and are stable (supercritical), and the rear wheelset's
+    /// flange contact is marked.
+    #[test]
+    fn the_default_branch_leaves_the_hopf_point_at_the_critical_speed() {
+        let law = ContactLaw::kalker(HertzMethod::Exact).with_creep_law(CreepLaw::She);
+        let model = NonlinearModel::new(&flanged(), law, 0.0).unwrap();
+        let opts = ContinuationOptions {
+            max_points: 24,
+            ..ContinuationOptions::default()
+        };
+        let d = bifurcation_diagram(&model, (40.0, 80.0), &opts, &never).unwrap();
+        let v_cr = d.linear_speed;
+        let hopf = d
+            .special
+            .iter()
+            .find(|s| s.kind == SpecialKind::Hopf)
+            .unwrap();
+        assert!(
+            (hopf.speed - v_cr).abs() <= 1e-8 * v_cr,
+            "{} against {v_cr}",
+            hopf.speed
+        );
+        assert_eq!(d.branches[0].hopf_type, HopfType::Supercritical);
+        for p in &d.points {
+            let mu = p.orbit.multipliers.trivial;
+            assert!((mu - 1.0).norm() <= 1e-6, "V = {}: {mu}", p.orbit.speed);
+            assert!(p.orbit.speed > v_cr && p.orbit.multipliers.stable());
+        }
+        assert!(d
+            .special
+            .iter()
+            .any(|s| s.kind == SpecialKind::FlangeContact));
+        let nl = d.nonlinear_critical_speed().unwrap();
+        assert_eq!(nl.speed, hopf.speed);
+    }
+
+    /// Linear creep forces with the flange (simplified contact: a piecewise-linear model):
+    /// below the flange the orbits are the linear model's neutral family, all at its Hopf
+    /// speed (to the solver's tolerance), whatever their amplitude; the flange then bends
+    /// the branch away.
+    #[test]
+    fn linear_forces_give_a_vertical_branch_until_the_flange() {
+        let law = ContactLaw::SIMPLIFIED;
+        let model = NonlinearModel::new(&flanged(), law, 0.0).unwrap();
+        let opts = ContinuationOptions {
+            max_points: 30,
+            ..ContinuationOptions::default()
+        };
+        let d = bifurcation_diagram(&model, (40.0, 80.0), &opts, &never).unwrap();
+        let v_cr = d.linear_speed;
+        let clear = flanged().flange_clearance;
+        let below: Vec<_> = d
+            .points
+            .iter()
+            .filter(|p| p.orbit.lateral_peak() < clear)
+            .collect();
+        assert!(below.len() >= 5, "{} points below the flange", below.len());
+        for p in below {
+            assert!(
+                (p.orbit.speed - v_cr).abs() <= 1e-8 * v_cr,
+                "{} m/s at peak {} m",
+                p.orbit.speed,
+                p.orbit.lateral_peak()
+            );
+        }
+        assert!(d.points.iter().any(|p| p.orbit.lateral_peak() > clear));
+    }
+
+    /// Nothing bounds hunting with linear forces and no flange: refused by name.
+    #[test]
+    fn linear_forces_without_a_flange_are_refused() {
+        let model =
+            NonlinearModel::new(&BogieParams::default(), ContactLaw::SIMPLIFIED, 0.0).unwrap();
+        let err = bifurcation_diagram(
+            &model,
+            (40.0, 80.0),
+            &ContinuationOptions::default(),
+            &never,
+        )
+        .unwrap_err();
+        assert!(matches!(err, BogieError::InvalidArgument { ref name, .. } if name == "creep_law"));
+    }
+
+    /// A continuation that cannot go on says at which step, at which speed and why: here
+    /// a branch started as usual and followed with one Newton iteration a step and no room
+    /// to halve the step.
+    #[test]
+    fn a_failing_continuation_names_the_step_the_speed_and_the_reason() {
+        let law = ContactLaw::kalker(HertzMethod::Exact).with_creep_law(CreepLaw::She);
+        let model = NonlinearModel::new(&flanged(), law, 0.0).unwrap();
+        let p = flanged();
+        let sm = state_matrices_for(&p, law).unwrap();
+        let hopf = stability_analysis(&sm, 80.0).unwrap().hopf_points[0];
+        let shooting = Shooting::new(&model, OrbitOptions::default()).unwrap();
+        let begin = start::start_at_hopf(&shooting, &sm, &hopf, 1e-6, &never).unwrap();
+        let strict = Shooting::new(
+            &model,
+            OrbitOptions {
+                max_iterations: 1,
+                ..OrbitOptions::default()
+            },
+        )
+        .unwrap();
+        let opts = ContinuationOptions {
+            ds: 0.5,
+            ds_min: 0.5,
+            ..ContinuationOptions::default()
+        };
+        let err = follow(&strict, begin.orbits.to_vec(), (40.0, 80.0), &opts, &never).unwrap_err();
+        let text = err.to_string();
+        assert!(matches!(err, BogieError::NoConvergence { .. }), "{text}");
+        assert!(
+            text.starts_with("the continuation at step 3 (V = 59.05")
+                && text.contains("the step fell below ds_min = 0.5")
+                && text.contains("did not converge"),
+            "{text}"
+        );
+    }
+
+    /// Bad ranges and options are refused by name; a stop request ends the continuation
+    /// with its error.
+    #[test]
+    fn bad_input_and_a_stop_request() {
+        let law = ContactLaw::kalker(HertzMethod::Exact).with_creep_law(CreepLaw::She);
+        let model = NonlinearModel::new(&flanged(), law, 0.0).unwrap();
+        let opts = ContinuationOptions::default();
+        for range in [
+            (0.0, 10.0),
+            (-1.0, 10.0),
+            (10.0, 10.0),
+            (20.0, 10.0),
+            (1.0, f64::INFINITY),
+            (f64::NAN, 10.0),
+        ] {
+            let err = bifurcation_diagram(&model, range, &opts, &never).unwrap_err();
+            assert!(
+                matches!(err, BogieError::InvalidArgument { ref name, .. } if name == "v_range"),
+                "{range:?}"
+            );
+        }
+        let bad = ContinuationOptions { ds: 10.0, ..opts };
+        assert!(bifurcation_diagram(&model, (40.0, 80.0), &bad, &never).is_err());
+        let stop = || -> Result<()> {
+            Err(BogieError::NonFinite {
+                what: "stop".into(),
+            })
+        };
+        assert!(bifurcation_diagram(&model, (40.0, 80.0), &opts, &stop).is_err());
+    }
+}

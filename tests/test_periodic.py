@@ -1,0 +1,197 @@
+"""Periodic orbits, bifurcation diagrams and the nonlinear critical speed.
+
+The orbits are checked against what the library computes by other means: their closure
+under the NumPy reference's right-hand side integrated by SciPy (another integrator, another
+reading of the equations), the Hopf point of the linearised model (the Hopf pencil), and
+time responses of ``simulate`` (hunting that persists or dies out).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import bogie_rs as br
+from bogie_rs.reference import hunting as ref
+
+FLANGED = br.BogieParams().replace(flange_stiffness=1.46e7)
+"""The default bogie with the flange (9.1 mm clearance)."""
+
+MODEL = {"contact": "kalker", "creep_law": "she"}
+
+
+@pytest.fixture(scope="module")
+def diagram() -> br.BifurcationDiagram:
+    return br.bifurcation_diagram(FLANGED)
+
+
+def _scales(x: np.ndarray) -> np.ndarray:
+    """Each state component's scale: the largest displacement or velocity of the state."""
+    pos = np.max(np.abs(x[:4]))
+    vel = np.max(np.abs(x[4:]))
+    return np.array([pos] * 4 + [vel] * 4)
+
+
+def test_every_orbit_has_its_trivial_multiplier_within_1e_6_of_one(diagram):
+    assert len(diagram) > 20
+    assert np.max(np.abs(diagram.trivial - 1.0)) <= 1e-6
+
+
+def test_orbits_close_under_the_numpy_reference(diagram):
+    # Small, before the flange, on the rear flange, on both flanges.
+    rows = [3, int(np.argmax(diagram.amplitude[:, 1] > 5e-3)), len(diagram) // 2, len(diagram) - 1]
+    model = ref.HuntingModel(contact="kalker", creep_law="she", flange_width=0.0)
+    for i in rows:
+        v, period, x0 = diagram.speed[i], diagram.period[i], diagram.state0[i]
+        run = solve_ivp(
+            lambda _t, x, v=v: ref.rhs(FLANGED, v, x, model),
+            (0.0, period),
+            x0,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-14 * float(np.max(np.abs(x0))),
+        )
+        assert run.success, run.message
+        gap = np.max(np.abs(run.y[:, -1] - x0) / _scales(x0))
+        assert gap <= 1e-6, f"row {i}, V = {v} m/s: x(T) - x0 is {gap:.2e} of the orbit"
+
+
+def test_the_branch_leaves_the_hopf_point_at_the_linear_critical_speed(diagram):
+    v_cr = br.critical_speed(FLANGED, **MODEL)
+    (hopf,) = [s for s in diagram.special_points if s.kind == "hopf"]
+    assert diagram.linear_speed == v_cr
+    assert abs(hopf.speed - v_cr) <= 1e-8 * v_cr
+    assert diagram.hopf_type == "supercritical"
+
+
+def test_the_default_bogie_hunts_on_its_flange_from_the_critical_speed(diagram):
+    # Supercritical: the stable cycles grow from V_cr; the rear wheelset reaches the flange
+    # first, then the front one.
+    assert np.all(diagram.stable)
+    assert np.all(np.diff(diagram.speed[3:]) > 0.0)
+    contacts = [s for s in diagram.special_points if s.kind == "flange_contact"]
+    assert len(contacts) == 2 and contacts[0].speed < contacts[1].speed
+    result = br.nonlinear_critical_speed(FLANGED)
+    assert result.method == "continuation" and result.hopf_type == "supercritical"
+    assert abs(result.speed - result.linear_speed) <= 1e-8 * result.linear_speed
+    # And the time domain agrees: at 1.02 V_cr a small disturbance grows onto the cycle
+    # of the diagram at that speed.
+    v = 1.02 * result.linear_speed
+    sim = br.simulate(FLANGED, v, 40.0, 1e-3, **MODEL)
+    tail = sim.t > 36.0
+    peak = float(np.max(np.abs(sim["y_f"][tail])))
+    expected = float(np.interp(v, diagram.speed[3:], diagram.amplitude[3:, 0]))
+    assert abs(peak - expected) <= 0.02 * expected
+
+
+def test_periodic_orbit_from_a_simulation_is_the_diagrams(diagram):
+    i = len(diagram) // 2
+    orbit = br.periodic_orbit(FLANGED, float(diagram.speed[i]), **MODEL)
+    assert orbit.stable and abs(orbit.trivial_multiplier - 1.0) <= 1e-6
+    assert abs(orbit.period - diagram.period[i]) <= 1e-7 * orbit.period
+    assert abs(orbit.amplitude["y_r"] - diagram.amplitude[i, 1]) <= 1e-6 * orbit.amplitude["y_r"]
+    # Multiple shooting finds the same orbit.
+    four = br.periodic_orbit(
+        FLANGED, orbit.speed, orbit.state0, orbit.period, segments=4, steps=256, **MODEL
+    )
+    assert abs(four.period - orbit.period) <= 1e-7 * orbit.period
+    one_period = orbit.simulation()
+    assert one_period.t[-1] == pytest.approx(orbit.period, rel=1e-12)
+
+
+SUBCRITICAL = br.BogieParams().replace(flange_stiffness=1.46e7, k_y=1e5)
+"""Soft lateral axlebox springs: a subcritical Hopf bifurcation (docs/nonlinear.md)."""
+
+
+@pytest.fixture(scope="module")
+def subcritical() -> br.NonlinearCriticalSpeed:
+    return br.nonlinear_critical_speed(SUBCRITICAL)
+
+
+def test_soft_lateral_springs_make_the_hopf_point_subcritical(subcritical):
+    r = subcritical
+    assert r.hopf_type == "subcritical" and r.diagram is not None
+    assert 0.1 < r.margin < 0.5  # m/s below V_cr (53.3 m/s)
+    folds = [s for s in r.diagram.special_points if s.kind == "fold"]
+    assert folds and folds[0].speed == r.speed
+    # The small orbits from the Hopf point are unstable, lie below V_cr, and turn at the
+    # fold into the stable ones.
+    assert not np.any(r.diagram.stable[:3])
+    assert np.all(r.diagram.speed[:3] < r.linear_speed)
+    assert r.diagram.stable[folds[0].row + 2]
+
+
+def test_between_the_two_critical_speeds_both_motions_are_stable(subcritical):
+    r = subcritical
+    v = 0.5 * (r.speed + r.linear_speed)
+    d = r.diagram
+    assert d is not None
+    # The stable orbit at v (the upper sheet), from the diagram, as the start of a run.
+    upper = [i for i in range(len(d)) if d.stable[i] and d.speed[i] > v]
+    start = d.orbit(upper[0]).state0
+    hunting = br.simulate(SUBCRITICAL, v, 30.0, 1e-3, x0=start, **MODEL)
+    straight = br.simulate(SUBCRITICAL, v, 30.0, 1e-3, x0=[1e-4, 0, 0, 0, 0, 0, 0, 0], **MODEL)
+    tail = hunting.t > 27.0
+    assert np.max(np.abs(hunting["y_f"][tail])) > 3e-3  # still hunting
+    assert np.max(np.abs(straight["y_f"][tail])) < 1e-4  # the disturbance died out
+    # And an unstable orbit of the lower sheet is found by Newton's method from the diagram.
+    lower = 2
+    o = br.periodic_orbit(
+        SUBCRITICAL, float(d.speed[lower]), d.state0[lower], d.period[lower], **MODEL
+    )
+    assert not o.stable and abs(o.trivial_multiplier - 1.0) <= 1e-6
+
+
+def test_linear_forces_without_a_flange_have_no_bounded_hunting():
+    for call in (
+        lambda: br.periodic_orbit(br.BogieParams(), 70.0, creep_law="linear"),
+        lambda: br.bifurcation_diagram(br.BogieParams(), (40.0, 80.0), creep_law="linear"),
+        lambda: br.nonlinear_critical_speed(br.BogieParams(), creep_law="linear"),
+    ):
+        with pytest.raises(ValueError, match="no bounded hunting"):
+            call()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"v_range": (0.0, 10.0)}, "v_range"),
+        ({"v_range": (20.0, 10.0)}, "v_range"),
+        ({"v_range": (10.0, math.inf)}, "v_range"),
+        ({"v_range": "fast"}, "v_range"),
+        ({"v_range": (1.0, 2.0, 3.0)}, "v_range"),
+        ({"steps": 8}, "steps"),
+        ({"segments": 0}, "segments"),
+        ({"steps": 250, "segments": 4}, "multiple of segments"),
+        ({"flange_width": -1e-3}, "flange_width"),
+        ({"creep_law": "sticky"}, "creep_law"),
+        ({"max_points": 2}, "max_points"),
+        ({"ds": -1.0}, "ds"),
+    ],
+)
+def test_bad_input_is_refused_by_name(kwargs, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        br.bifurcation_diagram(FLANGED, **{"v_range": (40.0, 80.0), **kwargs})
+
+
+def test_bad_orbit_input_is_refused_by_name():
+    with pytest.raises(ValueError, match="guess has shape"):
+        br.periodic_orbit(FLANGED, 65.0, np.zeros(7), 0.17)
+    with pytest.raises(ValueError, match="non-finite"):
+        br.periodic_orbit(FLANGED, 65.0, np.full(8, np.nan), 0.17)
+    with pytest.raises(ValueError, match="period"):
+        br.periodic_orbit(FLANGED, 65.0, np.full(8, 1e-3), -1.0)
+    with pytest.raises(ValueError, match="V"):
+        br.periodic_orbit(FLANGED, -65.0)
+    with pytest.raises(ValueError, match="no hunting motion"):
+        br.periodic_orbit(FLANGED, 40.0)  # stable straight running: nothing to settle on
+    with pytest.raises(ValueError, match="method"):
+        br.nonlinear_critical_speed(FLANGED, method="guess")
+
+
+def test_a_newton_solve_that_cannot_converge_raises_convergence_error():
+    with pytest.raises(br.ConvergenceError, match=r"V = .* m/s"):
+        br.bifurcation_diagram(FLANGED, (40.0, 80.0), max_iterations=1)
