@@ -13,7 +13,8 @@
 //! contact of eqs 11-14 ([`contact`]), the
 //! nonlinear equations of section 4 ([`nonlinear`]), exact critical-speed sensitivities
 //! ([`sensitivity`], with the dual numbers of [`dual`]), time responses ([`integrate`], by
-//! method and model in [`simulation`]) and parallel sweeps and parameter grids
+//! method and model in [`simulation`]), the nonlinear critical speed by sweeps and ramps
+//! of time responses ([`hunting`]) and parallel sweeps and parameter grids
 //! ([`sweep`]). The linear model's creep law is [`contact::law`]; the parameters and the
 //! checks of the other inputs are [`params`] and [`params::check`].
 //!
@@ -24,6 +25,7 @@ pub mod dual;
 pub mod eigen;
 pub mod error;
 pub mod hopf;
+pub mod hunting;
 pub mod integrate;
 pub mod linalg;
 pub mod model;

@@ -11,6 +11,7 @@ mod critical_speeds;
 mod dual;
 mod eigen;
 mod hopf;
+mod hunting;
 mod integrate;
 mod model;
 mod nonlinear;
