@@ -7,6 +7,8 @@ public Python API instead of calling these directly: it validates arguments and 
 clearer errors.
 """
 
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
@@ -176,6 +178,45 @@ def contact_history(
     """Per-wheel (n, 4) arrays radius, a, b, f11, f22, f23, U, S and the (n, 2) flange
     forces flange (N, front, rear) along a response; speeds (n,) m/s, states (n, 8);
     contact (contact, hertz, creepage, creep_law, k_a, k_s)."""
+
+def hunting_sweep(
+    params: npt.NDArray[np.float64],
+    contact: tuple[str, str, str, str, float, float],
+    flange_width: float,
+    v_high: float,
+    v_low: float,
+    step: float,
+    settle: float,
+    measure: float,
+    dt: float,
+) -> dict[str, Any]:
+    """V_nl by constant-speed RK4 runs (settle + measure s each) from v_high down by step
+    (m/s) while hunting, not below v_low, then back up. Keys: speed (m/s, NaN if none),
+    up_speed (m/s, NaN if none), (k,) arrays down_speeds (m/s), down_amplitudes (peak
+    |y_f| over the last window, m), down_previous (the window before, m), down_hunting
+    (bool), down_frequencies (Hz) and the same with up_, runs (int), reached_low (bool), left_range
+    (m/s where the state left the model's range, NaN if not), message (str, "" if not),
+    interrupted (bool), threshold (m), decay (-)."""
+
+def hunting_ramp(
+    params: npt.NDArray[np.float64],
+    contact: tuple[str, str, str, str, float, float],
+    flange_width: float,
+    v_start: float,
+    v_end: float,
+    rate: float,
+    tol: float,
+    max_halvings: int,
+    dt: float,
+) -> dict[str, Any]:
+    """V_nl by RK4 decelerations from the hunting settled at v_start (m/s) at rate (m/s^2,
+    < 0), rate / 2, ... towards v_end until two speeds agree within tol (m/s). Keys: speed
+    (m/s, NaN without a bounded hunting start), extrapolated (m/s, Aitken, NaN if
+    undefined), converged (bool), (k,) arrays rates (m/s^2), speeds (m/s, NaN: hunted down
+    to v_end), amplitude (peak |y_f| over the last window of hunting, m), frequency (Hz),
+    steps (int64), runs (int), start_speed (m/s), start_amplitude (m), start_frequency (Hz),
+    start_hunting (bool), left_range (m/s, NaN if none), message (str), interrupted (bool),
+    threshold (m), window (s)."""
 
 def mode_shape(
     params: npt.NDArray[np.float64],

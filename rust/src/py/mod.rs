@@ -7,6 +7,7 @@
 mod convert;
 mod errors;
 mod flange;
+mod hunting;
 mod simulation;
 
 use numpy::ndarray::{Array1, Array2};
@@ -459,6 +460,7 @@ fn _force_panic(py: Python<'_>) -> PyResult<()> {
 fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     flange::register(m)?;
+    hunting::register(m)?;
     simulation::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("MAX_SAMPLES", integrate::MAX_SAMPLES)?;
