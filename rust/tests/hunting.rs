@@ -134,6 +134,14 @@ fn an_interrupt_returns_the_runs_done() {
     let ramped = ramp(&s, &RampOptions::new(62.0, 50.0), &after_two).unwrap();
     assert!(ramped.interrupted && ramped.start.is_some());
     assert_eq!(ramped.runs.len(), 1);
+    // A slow ramp is interrupted between its 10 s pieces and left out.
+    calls.set(0);
+    let slow = RampOptions {
+        rate: -0.05,
+        ..RampOptions::new(62.0, 50.0)
+    };
+    let ramped = ramp(&s, &slow, &after_two).unwrap();
+    assert!(ramped.interrupted && ramped.runs.is_empty() && ramped.speed.is_nan());
 }
 
 #[test]

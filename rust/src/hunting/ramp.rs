@@ -138,12 +138,19 @@ pub struct RampResult {
 enum Ramped {
     Done(RampRun),
     Left(f64, Stop),
+    Interrupted,
 }
 
 /// The deceleration at `rate` from `x0` at `v_start`: integrated piece by piece until
 /// `|y_f|` has stayed below the threshold for a whole window, or the speed has been held
-/// at `v_end` for a window.
-fn decelerate(setup: &Setup, o: &RampOptions, rate: f64, x0: &State) -> Result<Ramped> {
+/// at `v_end` for a window; `interrupt` is called before every piece.
+fn decelerate(
+    setup: &Setup,
+    o: &RampOptions,
+    rate: f64,
+    x0: &State,
+    interrupt: &dyn Fn() -> bool,
+) -> Result<Ramped> {
     let schedule = Speed::Ramp {
         start: o.v_start,
         end: o.v_end,
@@ -158,6 +165,9 @@ fn decelerate(setup: &Setup, o: &RampOptions, rate: f64, x0: &State) -> Result<R
     let mut last_above = (x0[0].abs() >= o.criterion.threshold).then_some(0);
     let mut k0 = 0;
     while k0 < total {
+        if interrupt() {
+            return Ok(Ramped::Interrupted);
+        }
         let n = piece.min(total - k0);
         let v0 = schedule.at(k0 as f64 * dt, dt);
         let speed = Speed::Ramp {
@@ -203,8 +213,8 @@ fn decelerate(setup: &Setup, o: &RampOptions, rate: f64, x0: &State) -> Result<R
 /// `rate / 2`, ... The speed of a run is `V(t*)`, where `t*` is the time of the last sample
 /// with `|y_f| >= threshold` followed by a whole window below it (the envelope of `|y_f|`
 /// falls below the threshold for good). The halvings stop when two successive speeds
-/// agree within `tol`, after `max_halvings`, or when `interrupt` (called before every run)
-/// returns true.
+/// agree within `tol`, after `max_halvings`, or when `interrupt` (called before every run
+/// and every 10 s piece of a run) returns true; an interrupted run is left out.
 ///
 /// Refused: the checks of [`Setup`], speeds not finite and > 0, `v_end >= v_start`,
 /// `rate` not finite and < 0, `tol`, `settle`, `window` not finite and > 0,
@@ -250,12 +260,12 @@ pub fn ramp(
         }
     };
     for h in 0..=options.max_halvings {
-        if interrupt() {
-            out.interrupted = true;
-            return Ok(out);
-        }
         let rate = options.rate / f64::powi(2.0, h as i32);
-        match decelerate(setup, options, rate, &x0)? {
+        match decelerate(setup, options, rate, &x0, interrupt)? {
+            Ramped::Interrupted => {
+                out.interrupted = true;
+                return Ok(out);
+            }
             Ramped::Left(v, stop) => {
                 out.speed = f64::NAN;
                 out.left_range = Some((v, stop));
