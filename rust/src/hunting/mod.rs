@@ -17,13 +17,14 @@
 //!
 //! A constant-speed run of `settle + measure` seconds ([`Criterion::hunting`]) hunts when
 //! the peak `|y_f|` over its last `measure` seconds, `A_last` (m), is at least
-//! [`Criterion::threshold`] (default 1e-3 m, a ninth of the default flange clearance of
-//! 9.1 mm and a sixth of the default bogie's smallest stable hunting amplitude, about
-//! 5.5 mm; motions below it run clear of the flange) and is not decaying:
-//! `A_last >= decay A_prev`, where `A_prev` (m) is the peak over the `measure` seconds
-//! before (inside the settling time) and [`Criterion::decay`] defaults to 0.99 (a decay
-//! faster than 1 % a window is a transient; a settled orbit sampled at `dt = 1e-3 s`
-//! repeats its peak within `(2 pi f dt)^2 / 2 < 1e-3` relative at f = 6 Hz).
+//! [`Criterion::threshold`] (default 1e-3 m: the default initial displacement of the time
+//! responses and a ninth of the default flange clearance of 9.1 mm; a motion that stays
+//! below it is not counted as hunting, so `V_nl` is read where the stable hunting reaches
+//! 1 mm) and is not decaying: `A_last >= decay A_prev`, where `A_prev` (m) is the peak
+//! over the `measure` seconds before (inside the settling time) and [`Criterion::decay`]
+//! defaults to 0.99 (a decay faster than 1 % a window is a transient; a settled orbit
+//! sampled at `dt = 1e-3 s` repeats its peak within `(2 pi f dt)^2 / 2 < 1e-3` relative
+//! at f = 6 Hz).
 
 mod ramp;
 mod sweep;
