@@ -2,7 +2,7 @@
 //! the speed falls at a constant rate until the motion stops hunting; the rate is halved
 //! until two successive speeds agree.
 
-use super::{
+use super::criterion::{
     constant_run, peak, positive, zero_crossing_frequency, ConstantRun, Criterion, Outcome, Setup,
 };
 use crate::error::{BogieError, Result};

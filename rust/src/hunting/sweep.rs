@@ -1,10 +1,13 @@
 //! The nonlinear critical speed by a sweep of constant-speed runs: down from a hunting
 //! start until the hunting dies, then up again until it starts (the hysteresis loop).
 
-use super::{constant_run, positive, ConstantRun, Criterion, Outcome, Setup, MAX_RUNS};
+use super::criterion::{constant_run, positive, ConstantRun, Criterion, Outcome, Setup};
 use crate::error::{BogieError, Result};
 use crate::integrate::Stop;
 use crate::params::check;
+
+/// The most constant-speed runs one direction of a sweep may take.
+pub const MAX_RUNS: usize = 10_000;
 
 /// The speeds and windows of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
