@@ -31,6 +31,8 @@ __all__ = [
     "flange_force",
     "grid_critical_speeds",
     "hertz_mn",
+    "hunting_ramp",
+    "hunting_sweep",
     "kalker_coefficients",
     "linearised_creep",
     "mode_shape",
