@@ -131,6 +131,28 @@ def test_the_ramp_refuses_bad_arguments_by_name(keywords: dict, name: str) -> No
         ramp_critical_speed(FLANGED, **keywords)
 
 
+def test_a_speed_range_gives_the_first_and_the_lowest_speed() -> None:
+    swept = sweep_critical_speed(FLANGED, v_range=(58.0, V_HIGH))
+    assert swept["details"]["down"]["speed"][0] == V_HIGH
+    ramped = ramp_critical_speed(FLANGED, v_range=(50.0, 58.0), max_halvings=0)
+    assert ramped["details"]["start"]["speed"] == 58.0
+    assert math.isnan(ramped["speed"]) and not ramped["details"]["start"]["hunting"]
+
+
+@pytest.mark.parametrize(
+    ("keywords", "name"),
+    [
+        ({"v_range": (60.0, 55.0)}, r"v_range\[0\]"),
+        ({"v_range": (0.0, 55.0)}, r"v_range\[0\]"),
+        ({"v_range": (50.0,)}, "v_range"),
+        ({"v_range": (50.0, 60.0), "v_high": 60.0}, "v_range"),
+    ],
+)
+def test_a_bad_speed_range_is_refused(keywords: dict, name: str) -> None:
+    with pytest.raises(ValueError, match=name):
+        sweep_critical_speed(FLANGED, **keywords)
+
+
 def test_the_halvings_must_be_an_integer() -> None:
     with pytest.raises(TypeError, match="max_halvings"):
         ramp_critical_speed(FLANGED, max_halvings=2.0)  # type: ignore[arg-type]

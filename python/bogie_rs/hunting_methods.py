@@ -78,6 +78,38 @@ def _default_speed(name: str, value: object, v_cr: float, factor: float) -> floa
     return factor * v_cr
 
 
+def _speeds(
+    v_range: object,
+    high_name: str,
+    high: float | None,
+    low_name: str,
+    low: float | None,
+    v_cr: float,
+) -> tuple[float, float]:
+    """The first and the lowest speed (m/s): ``v_range = (low, high)`` if given (then
+    ``high`` and ``low`` must be None), else ``high`` and ``low``, each defaulting to a
+    multiple of ``V_cr``; checked finite, > 0 and ``low < high``."""
+    if v_range is not None:
+        if high is not None or low is not None:
+            raise ValueError(
+                f"v_range = {v_range!r} is invalid with {high_name} or {low_name}: give the "
+                "speeds one way"
+            )
+        if not (isinstance(v_range, tuple | list) and len(v_range) == 2):
+            raise ValueError(
+                f"v_range = {v_range!r} is invalid: it must be a pair (v_min, v_max) of speeds "
+                "(m/s)"
+            )
+        first = _checks.positive("v_range[1]", v_range[1], "m/s")
+        last = _checks.positive("v_range[0]", v_range[0], "m/s")
+        _below("v_range[0]", last, "v_range[1]", first)
+        return first, last
+    first = _default_speed(high_name, high, v_cr, _HIGH)
+    last = _default_speed(low_name, low, v_cr, _LOW)
+    _below(low_name, last, high_name, first)
+    return first, last
+
+
 def _below(name: str, low: float, high_name: str, high: float) -> None:
     if not low < high:
         raise ValueError(f"{name} = {low!r} is invalid: it must be < {high_name} = {high!r} (m/s)")
@@ -103,6 +135,7 @@ def sweep_critical_speed(
     creepage: str = "paper",
     creep_law: str | CreepLaw = "she",
     flange_width: float = 1e-4,
+    v_range: tuple[float, float] | None = None,
     v_high: float | None = None,
     v_low: float | None = None,
     step: float = 0.5,
@@ -120,6 +153,8 @@ def sweep_critical_speed(
         The contact (as :func:`bogie_rs.simulate`).
     flange_width : float
         The smoothing width of the flange dead band, m (0 = the exact dead band).
+    v_range : (float, float), optional
+        ``(v_low, v_high)``, m/s, in place of ``v_low`` and ``v_high``.
     v_high : float, optional
         The first speed, m/s; default 1.05 times the linear critical speed.
     v_low : float, optional
@@ -153,9 +188,7 @@ def sweep_critical_speed(
         An argument out of range, naming it.
     """
     p, spec, width, h, v_cr = _setup(params, contact, hertz, creepage, creep_law, flange_width, dt)
-    high = _default_speed("v_high", v_high, v_cr, _HIGH)
-    low = _default_speed("v_low", v_low, v_cr, _LOW)
-    _below("v_low", low, "v_high", high)
+    high, low = _speeds(v_range, "v_high", v_high, "v_low", v_low, v_cr)
     dv = _checks.positive("step", step, "m/s")
     t_settle = _checks.positive("settle", settle, "s")
     t_measure = _checks.positive("measure", measure, "s")
@@ -202,6 +235,7 @@ def ramp_critical_speed(
     creepage: str = "paper",
     creep_law: str | CreepLaw = "she",
     flange_width: float = 1e-4,
+    v_range: tuple[float, float] | None = None,
     v_start: float | None = None,
     v_end: float | None = None,
     rate: float = DEFAULT_RATE,
@@ -219,6 +253,8 @@ def ramp_critical_speed(
         The contact (as :func:`bogie_rs.simulate`).
     flange_width : float
         The smoothing width of the flange dead band, m (0 = the exact dead band).
+    v_range : (float, float), optional
+        ``(v_end, v_start)``, m/s, in place of ``v_end`` and ``v_start``.
     v_start : float, optional
         The speed of the hunting start (settled there for 12 s), m/s; default 1.05 times
         the linear critical speed.
@@ -254,9 +290,7 @@ def ramp_critical_speed(
         An argument out of range, naming it.
     """
     p, spec, width, h, v_cr = _setup(params, contact, hertz, creepage, creep_law, flange_width, dt)
-    start = _default_speed("v_start", v_start, v_cr, _HIGH)
-    end = _default_speed("v_end", v_end, v_cr, _LOW)
-    _below("v_end", end, "v_start", start)
+    start, end = _speeds(v_range, "v_start", v_start, "v_end", v_end, v_cr)
     a = _checks.real("rate", rate, "m/s^2")
     if a >= 0.0:
         raise ValueError(f"rate = {a!r} is invalid: it must be finite and < 0 (m/s^2)")
