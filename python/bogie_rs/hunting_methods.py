@@ -115,16 +115,19 @@ def _below(name: str, low: float, high_name: str, high: float) -> None:
         raise ValueError(f"{name} = {low!r} is invalid: it must be < {high_name} = {high!r} (m/s)")
 
 
+_RUN_KEYS = {
+    "speeds": "speeds_m_s",
+    "amplitudes": "amplitudes_m",
+    "previous": "previous_m",
+    "hunting": "hunting",
+    "frequencies": "frequencies_hz",
+}
+"""The arrays of a sweep's runs in a core dict and their keys (with the unit) in details."""
+
+
 def _runs(d: dict[str, Any], prefix: str) -> dict[str, np.ndarray]:
-    """The arrays of the runs under ``prefix`` in a core dict, by their singular names."""
-    keys = {
-        "speed": "speeds",
-        "amplitude": "amplitudes",
-        "previous": "previous",
-        "hunting": "hunting",
-        "frequency": "frequencies",
-    }
-    return {k: np.asarray(d[prefix + core]) for k, core in keys.items()}
+    """The arrays of the runs under ``prefix`` in a core dict, keyed with their units."""
+    return {prefix + key: np.asarray(d[prefix + core]) for core, key in _RUN_KEYS.items()}
 
 
 def sweep_critical_speed(
@@ -175,12 +178,15 @@ def sweep_critical_speed(
         not hunting at ``v_high``, or the state left the model's range, i.e. no bounded
         hunting branch); ``linear_speed``: V_cr, m/s; ``amplitude``: peak ``|y_f|`` of the
         run at V_nl, m; ``frequency``: of ``y_f`` there from its zero crossings, Hz;
-        ``details``: ``down`` and ``up`` (dicts of arrays ``speed`` m/s, ``amplitude`` m,
-        ``previous`` m, ``hunting`` bool, ``frequency`` Hz, one entry a run),
-        ``up_speed`` (the first speed hunting again on the way up, m/s), ``runs``,
-        ``reached_low`` (still hunting at the lowest speed: ``speed`` is an upper bound),
-        ``left_range`` (m/s, NaN if none), ``message``, ``interrupted``, ``step``,
-        ``settle``, ``measure``, ``dt``, ``threshold`` (m), ``decay``.
+        ``details`` (keys ending in their unit): the arrays ``down_speeds_m_s``,
+        ``down_amplitudes_m`` (peak ``|y_f|`` of the last window), ``down_previous_m``
+        (of the window before), ``down_hunting`` (bool), ``down_frequencies_hz``, one
+        entry a run, and the same with ``up_``; ``up_speed_m_s`` (the first speed hunting
+        again on the way up, NaN if none), ``runs``, ``reached_low`` (still hunting at the
+        lowest speed: ``speed`` is an upper bound), ``left_range_m_s`` (NaN if the state
+        stayed in the model's range), ``message`` (why it left, "" if not),
+        ``interrupted``, ``step_m_s``, ``settle_s``, ``measure_s``, ``dt_s``,
+        ``threshold_m``, ``decay``.
 
     Raises
     ------
@@ -197,25 +203,26 @@ def sweep_critical_speed(
             f"settle = {t_settle!r} is invalid: it must be >= measure = {t_measure!r} (s)"
         )
     d = _core.hunting_sweep(p.to_array(), spec, width, high, low, dv, t_settle, t_measure, h)
-    down, up = _runs(d, "down_"), _runs(d, "up_")
+    down = _runs(d, "down_")
     speed = float(d["speed"])
-    at = np.flatnonzero(down["speed"] == speed) if math.isfinite(speed) else np.array([], int)
-    amplitude = float(down["amplitude"][at[-1]]) if at.size else math.nan
-    frequency = float(down["frequency"][at[-1]]) if at.size else math.nan
+    speeds = down["down_speeds_m_s"]
+    at = np.flatnonzero(speeds == speed) if math.isfinite(speed) else np.array([], int)
+    amplitude = float(down["down_amplitudes_m"][at[-1]]) if at.size else math.nan
+    frequency = float(down["down_frequencies_hz"][at[-1]]) if at.size else math.nan
     details = {
-        "down": down,
-        "up": up,
-        "up_speed": float(d["up_speed"]),
+        **down,
+        **_runs(d, "up_"),
+        "up_speed_m_s": float(d["up_speed"]),
         "runs": int(d["runs"]),
         "reached_low": bool(d["reached_low"]),
-        "left_range": float(d["left_range"]),
+        "left_range_m_s": float(d["left_range"]),
         "message": str(d["message"]),
         "interrupted": bool(d["interrupted"]),
-        "step": dv,
-        "settle": t_settle,
-        "measure": t_measure,
-        "dt": h,
-        "threshold": float(d["threshold"]),
+        "step_m_s": dv,
+        "settle_s": t_settle,
+        "measure_s": t_measure,
+        "dt_s": h,
+        "threshold_m": float(d["threshold"]),
         "decay": float(d["decay"]),
     }
     return {
@@ -275,14 +282,15 @@ def ramp_critical_speed(
         ``speed``: V_nl of the slowest ramp, m/s (NaN without a bounded hunting start: not
         hunting at ``v_start``, or the state left the model's range); ``linear_speed``:
         V_cr, m/s; ``amplitude``: peak ``|y_f|`` over the last 2 s of hunting of that
-        ramp, m; ``frequency``: of ``y_f`` there from its zero crossings, Hz; ``details``:
-        ``rates`` (m/s^2), ``speeds`` (m/s, NaN where the motion hunted down to
-        ``v_end``), ``amplitudes`` (m), ``frequencies`` (Hz), ``steps`` (RK4 steps), one
-        entry a ramp; ``converged``, ``extrapolated`` (Aitken's extrapolation of the last
-        three speeds to rate 0, m/s), ``runs``, ``start`` (dict: ``speed``, ``amplitude``,
-        ``frequency``, ``hunting`` of the settling run), ``left_range`` (m/s, NaN if
-        none), ``message``, ``interrupted``, ``tol``, ``dt``, ``threshold`` (m),
-        ``window`` (s).
+        ramp, m; ``frequency``: of ``y_f`` there from its zero crossings, Hz; ``details``
+        (keys ending in their unit): the arrays ``rates_m_s2``, ``speeds_m_s`` (NaN where
+        the motion hunted down to ``v_end``), ``amplitudes_m``, ``frequencies_hz``,
+        ``steps`` (RK4 steps), one entry a ramp; ``converged``, ``extrapolated_m_s``
+        (Aitken's extrapolation of the last three speeds to rate 0, NaN if undefined),
+        ``runs``, ``start_speed_m_s``, ``start_amplitude_m``, ``start_frequency_hz``,
+        ``start_hunting`` (the settling run at ``v_start``), ``left_range_m_s`` (NaN if
+        the state stayed in the model's range), ``message``, ``interrupted``, ``tol_m_s``,
+        ``dt_s``, ``threshold_m``, ``window_s``.
 
     Raises
     ------
@@ -303,27 +311,25 @@ def ramp_critical_speed(
     amplitudes, frequencies = np.asarray(d["amplitude"]), np.asarray(d["frequency"])
     found = math.isfinite(float(d["speed"])) and amplitudes.size > 0
     details = {
-        "rates": np.asarray(d["rates"]),
-        "speeds": np.asarray(d["speeds"]),
-        "amplitudes": amplitudes,
-        "frequencies": frequencies,
+        "rates_m_s2": np.asarray(d["rates"]),
+        "speeds_m_s": np.asarray(d["speeds"]),
+        "amplitudes_m": amplitudes,
+        "frequencies_hz": frequencies,
         "steps": np.asarray(d["steps"]),
         "converged": bool(d["converged"]),
-        "extrapolated": float(d["extrapolated"]),
+        "extrapolated_m_s": float(d["extrapolated"]),
         "runs": int(d["runs"]),
-        "start": {
-            "speed": float(d["start_speed"]),
-            "amplitude": float(d["start_amplitude"]),
-            "frequency": float(d["start_frequency"]),
-            "hunting": bool(d["start_hunting"]),
-        },
-        "left_range": float(d["left_range"]),
+        "start_speed_m_s": float(d["start_speed"]),
+        "start_amplitude_m": float(d["start_amplitude"]),
+        "start_frequency_hz": float(d["start_frequency"]),
+        "start_hunting": bool(d["start_hunting"]),
+        "left_range_m_s": float(d["left_range"]),
         "message": str(d["message"]),
         "interrupted": bool(d["interrupted"]),
-        "tol": eps,
-        "dt": h,
-        "threshold": float(d["threshold"]),
-        "window": float(d["window"]),
+        "tol_m_s": eps,
+        "dt_s": h,
+        "threshold_m": float(d["threshold"]),
+        "window_s": float(d["window"]),
     }
     return {
         "speed": float(d["speed"]),
