@@ -7,6 +7,7 @@
 mod convert;
 mod errors;
 mod flange;
+mod hunting;
 mod orbit;
 mod simulation;
 
@@ -460,6 +461,7 @@ fn _force_panic(py: Python<'_>) -> PyResult<()> {
 fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     flange::register(m)?;
+    hunting::register(m)?;
     simulation::register(m)?;
     orbit::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
