@@ -50,7 +50,7 @@ def test_the_first_run_is_the_simulation_from_the_flange_clearance(swept: dict) 
     span = details["settle_s"] + details["measure_s"]
     sim = br.simulate(
         FLANGED, V_HIGH, span, details["dt_s"], x0=x0, contact="kalker", creep_law="she",
-        flange_width=1e-4,
+        flange_width=0.0,
     )  # fmt: skip
     window = round(details["measure_s"] / details["dt_s"])
     y_f = np.abs(sim["y_f"])

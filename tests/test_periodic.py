@@ -195,3 +195,16 @@ def test_bad_orbit_input_is_refused_by_name():
 def test_a_newton_solve_that_cannot_converge_raises_convergence_error():
     with pytest.raises(br.ConvergenceError, match=r"V = .* m/s"):
         br.bifurcation_diagram(FLANGED, (40.0, 80.0), max_iterations=1)
+
+
+@pytest.mark.parametrize("params", [FLANGED, SUBCRITICAL], ids=["default", "subcritical"])
+def test_the_three_methods_agree(params, diagram, subcritical):
+    # docs/nonlinear.md, "How far the methods agree": the sweep's V_nl is the lowest speed
+    # of its 0.5 m/s grid that still hunts, so it lies at most one step above the
+    # continuation's; the ramps' speeds, extrapolated to rate 0, within 0.1 m/s of it.
+    exact = subcritical.speed if params is SUBCRITICAL else diagram.nonlinear[0]
+    sweep = br.nonlinear_critical_speed(params, method="sweep")
+    ramp = br.nonlinear_critical_speed(params, method="ramp")
+    assert exact <= sweep.speed <= exact + 0.5
+    assert abs(ramp.speed - exact) <= 0.1
+    assert sweep.linear_speed == ramp.linear_speed == br.critical_speed(params, **MODEL)

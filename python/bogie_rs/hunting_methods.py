@@ -137,7 +137,7 @@ def sweep_critical_speed(
     hertz: str = "exact",
     creepage: str = "paper",
     creep_law: str | CreepLaw = "she",
-    flange_width: float = 1e-4,
+    flange_width: float = 0.0,
     v_range: tuple[float, float] | None = None,
     v_high: float | None = None,
     v_low: float | None = None,
@@ -241,7 +241,7 @@ def ramp_critical_speed(
     hertz: str = "exact",
     creepage: str = "paper",
     creep_law: str | CreepLaw = "she",
-    flange_width: float = 1e-4,
+    flange_width: float = 0.0,
     v_range: tuple[float, float] | None = None,
     v_start: float | None = None,
     v_end: float | None = None,
@@ -279,15 +279,18 @@ def ramp_critical_speed(
     Returns
     -------
     dict
-        ``speed``: V_nl of the slowest ramp, m/s (NaN without a bounded hunting start: not
-        hunting at ``v_start``, or the state left the model's range); ``linear_speed``:
+        ``speed``: V_nl, m/s: Aitken's extrapolation to rate 0 of the speeds of the last
+        three ramps (the ramps lag behind the branch, and their speeds converge from below
+        by a near-constant ratio of differences), or the slowest ramp's where it is
+        undefined (NaN without a bounded hunting start: not hunting at ``v_start``, or the
+        state left the model's range); ``linear_speed``:
         V_cr, m/s; ``amplitude``: peak ``|y_f|`` over the last 2 s of hunting of that
         ramp, m; ``frequency``: of ``y_f`` there from its zero crossings, Hz; ``details``
         (keys ending in their unit): the arrays ``rates_m_s2``, ``speeds_m_s`` (NaN where
         the motion hunted down to ``v_end``), ``amplitudes_m``, ``frequencies_hz``,
         ``steps`` (RK4 steps), one entry a ramp; ``converged``, ``extrapolated_m_s``
         (Aitken's extrapolation of the last three speeds to rate 0, NaN if undefined),
-        ``runs``, ``start_speed_m_s``, ``start_amplitude_m``, ``start_frequency_hz``,
+        ``last_speed_m_s`` (the slowest ramp's), ``runs``, ``start_speed_m_s``, ``start_amplitude_m``, ``start_frequency_hz``,
         ``start_hunting`` (the settling run at ``v_start``), ``left_range_m_s`` (NaN if
         the state stayed in the model's range), ``message``, ``interrupted``, ``tol_m_s``,
         ``dt_s``, ``threshold_m``, ``window_s``.
@@ -331,8 +334,13 @@ def ramp_critical_speed(
         "threshold_m": float(d["threshold"]),
         "window_s": float(d["window"]),
     }
+    # The ramps' speeds rise towards V_nl as the rate halves, by a near-constant ratio of
+    # differences: Aitken's extrapolation to rate 0 is the estimate where it exists.
+    last = float(d["speed"])
+    extrapolated = float(d["extrapolated"])
+    details["last_speed_m_s"] = last
     return {
-        "speed": float(d["speed"]),
+        "speed": extrapolated if math.isfinite(extrapolated) and math.isfinite(last) else last,
         "linear_speed": v_cr,
         "amplitude": float(amplitudes[-1]) if found else math.nan,
         "frequency": float(frequencies[-1]) if found else math.nan,

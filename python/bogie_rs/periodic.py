@@ -409,7 +409,9 @@ def nonlinear_critical_speed(
         hunting stops, and back up (the hysteresis loop). docs/nonlinear.md states how far
         the three agree.
     v_range : (float, float), optional
-        The speeds searched, m/s. Default ``(0.5, 1.5)`` times the linear critical speed.
+        The speeds searched, m/s. Default: ``(0.5, 1.5)`` times the linear critical speed
+        for the continuation; the ramp and the sweep start at 1.05 V_cr and go down to
+        0.5 V_cr.
     contact, hertz, creepage, creep_law, flange_width
         The model (see :func:`periodic_orbit`).
     **options
@@ -424,11 +426,10 @@ def nonlinear_critical_speed(
     """
     m = _checks.choice("method", method, METHODS)
     p, spec, law, width = _model_args(params, contact, hertz, creepage, creep_law, flange_width)
-    lo, hi = _v_range(p, v_range, spec, law)
     if m == "continuation":
         diagram = bifurcation_diagram(
             p,
-            (lo, hi),
+            _v_range(p, v_range, spec, law),
             contact=spec[0],
             hertz=spec[1],
             creepage=spec[2],
@@ -443,9 +444,10 @@ def nonlinear_critical_speed(
         from .hunting_methods import ramp_critical_speed, sweep_critical_speed
 
         run = ramp_critical_speed if m == "ramp" else sweep_critical_speed
+        # Without a range each method starts from its own first speed (1.05 V_cr).
         out = run(
             p,
-            v_range=(lo, hi),
+            v_range=None if v_range is None else _v_range(p, v_range, spec, law),
             contact=spec[0],
             hertz=spec[1],
             creepage=spec[2],
