@@ -69,6 +69,52 @@ def test_ctrl_c_stops_a_long_simulation_within_half_a_second(tmp_path: Path, opt
     assert elapsed < STOP_WITHIN, f"took {elapsed:.2f} s to stop"
 
 
+#: The loops of nonlinear hunting, each lasting several seconds: a continuation (its Newton
+#: solves check between iterations), a sweep of many small steps and a slow ramp (checked
+#: between runs and between the 10 s pieces of a deceleration).
+LOOPS = {
+    "continuation": "br.bifurcation_diagram(p, (30.0, 120.0))",
+    "sweep": "br.nonlinear_critical_speed(p, method='sweep', step=0.01)",
+    "ramp": "br.nonlinear_critical_speed(p, method='ramp', max_halvings=14, tol=1e-6)",
+}
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child needs POSIX signals")
+@pytest.mark.parametrize("call", LOOPS.values(), ids=list(LOOPS))
+def test_ctrl_c_stops_the_nonlinear_loops_within_half_a_second(tmp_path: Path, call: str) -> None:
+    script = textwrap.dedent(
+        f"""
+        import signal
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        import bogie_rs as br
+        p = br.BogieParams().replace(flange_stiffness=1.46e7)
+        print("started", flush=True)
+        try:
+            {call}
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+        else:
+            print("finished", flush=True)
+        """
+    )
+    with subprocess.Popen(
+        [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, cwd=tmp_path
+    ) as proc:
+        try:
+            assert proc.stdout is not None
+            assert proc.stdout.readline().strip() == "started"
+            time.sleep(1.0)  # inside the loop: it lasts several seconds
+            sent = time.monotonic()
+            proc.send_signal(signal.SIGINT)
+            line = proc.stdout.readline().strip()
+            elapsed = time.monotonic() - sent
+            proc.wait(timeout=60)
+        finally:
+            proc.kill()
+    assert line == "interrupted"
+    assert elapsed < STOP_WITHIN, f"took {elapsed:.2f} s to stop"
+
+
 class Alarm(Exception):
     """What the test's SIGALRM handler raises."""
 

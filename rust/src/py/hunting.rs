@@ -60,7 +60,7 @@ fn hunting_sweep<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params);
     let criterion = Criterion::default();
-    let result = errors::run(py, move || {
+    let result = errors::run_interruptible(py, move |interrupt| {
         let p = p?;
         let setup = Setup {
             params: &p,
@@ -76,7 +76,7 @@ fn hunting_sweep<'py>(
             measure,
             criterion,
         };
-        hunting::sweep(&setup, &options, &|| false)
+        hunting::sweep(&setup, &options, &|| interrupt.check().is_err())
     })?;
     let d = PyDict::new(py);
     d.set_item("speed", result.speed)?;
@@ -126,7 +126,7 @@ fn hunting_ramp<'py>(
         max_halvings,
         ..RampOptions::new(v_start, v_end)
     };
-    let result = errors::run(py, move || {
+    let result = errors::run_interruptible(py, move |interrupt| {
         let p = p?;
         let setup = Setup {
             params: &p,
@@ -134,7 +134,7 @@ fn hunting_ramp<'py>(
             flange_width,
             dt,
         };
-        hunting::ramp(&setup, &options, &|| false)
+        hunting::ramp(&setup, &options, &|| interrupt.check().is_err())
     })?;
     let d = PyDict::new(py);
     let col = |f: fn(&hunting::RampRun) -> f64| {

@@ -91,7 +91,7 @@ fn periodic_orbit<'py>(
     let p = params_from(&params);
     let guess: Vec<f64> = guess.as_array().iter().copied().collect();
     let opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations);
-    let orbit = errors::run(py, move || -> Result<Orbit> {
+    let orbit = errors::run_interruptible(py, move |interrupt| -> Result<Orbit> {
         let p = p?;
         if guess.len() != 8 {
             return Err(BogieError::argument(
@@ -107,7 +107,7 @@ fn periodic_orbit<'py>(
             &State::from_column_slice(&guess),
             period,
             opts,
-            &|| Ok(()),
+            &|| interrupt.check(),
         )
     })?;
     orbit_dict(py, &orbit)
@@ -208,10 +208,10 @@ fn bifurcation_diagram<'py>(
         max_points,
         max_lateral,
     };
-    let diagram = errors::run(py, move || -> Result<Diagram> {
+    let diagram = errors::run_interruptible(py, move |interrupt| -> Result<Diagram> {
         let p = p?;
         let model = NonlinearModel::new(&p, contact_law(&contact)?, flange_width)?;
-        diagram_of(&model, (v_min, v_max), &opts, &|| Ok(()))
+        diagram_of(&model, (v_min, v_max), &opts, &|| interrupt.check())
     })?;
     diagram_dict(py, &diagram)
 }
