@@ -290,7 +290,8 @@ def ramp_critical_speed(
         the motion hunted down to ``v_end``), ``amplitudes_m``, ``frequencies_hz``,
         ``steps`` (RK4 steps), one entry a ramp; ``converged``, ``extrapolated_m_s``
         (Aitken's extrapolation of the last three speeds to rate 0, NaN if undefined),
-        ``last_speed_m_s`` (the slowest ramp's), ``runs``, ``start_speed_m_s``, ``start_amplitude_m``, ``start_frequency_hz``,
+        ``last_speed_m_s`` (the slowest ramp's), ``runs``, ``start_speed_m_s``,
+        ``start_amplitude_m``, ``start_frequency_hz``,
         ``start_hunting`` (the settling run at ``v_start``), ``left_range_m_s`` (NaN if
         the state stayed in the model's range), ``message``, ``interrupted``, ``tol_m_s``,
         ``dt_s``, ``threshold_m``, ``window_s``.
