@@ -250,3 +250,221 @@ impl Real for Dual {
         self * Dual::constant(h * h)
     }
 }
+
+/// A dual number with `N` directions: value `re` and the derivatives `du` along `N`
+/// independent directions at once (`eps_i eps_j = 0`), so that one evaluation gives a
+/// whole Jacobian row block where [`Dual`] would take `N` passes.
+///
+/// Every operation computes the value exactly as `f64` does (so a generic function's value
+/// is bitwise its `f64` result) and applies the chain rule to each direction.
+/// [`Real::derivative`] returns the first direction's derivative; [`DualN::du`] holds all.
+/// The special cases of [`Dual`] carry over per number: `sqrt`, `cbrt`, `powf` and `lift`
+/// of a constant (all derivatives 0) stay constants, also where the slope is infinite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DualN<const N: usize> {
+    /// Value.
+    pub re: f64,
+    /// Derivatives along the `N` directions.
+    pub du: [f64; N],
+}
+
+impl<const N: usize> DualN<N> {
+    /// The independent variable `x` of direction `k` (derivative 1 along `k`, 0 along the
+    /// others).
+    pub fn var(x: f64, k: usize) -> Self {
+        let mut du = [0.0; N];
+        du[k] = 1.0;
+        DualN { re: x, du }
+    }
+    /// A constant (all derivatives 0).
+    pub fn constant(x: f64) -> Self {
+        DualN {
+            re: x,
+            du: [0.0; N],
+        }
+    }
+    /// Whether all derivatives are 0.
+    pub fn is_constant(&self) -> bool {
+        self.du.iter().all(|d| *d == 0.0)
+    }
+    /// The value `value` with the derivatives `slope * du` (the chain rule), or a
+    /// constant if `self` is one.
+    fn chain(self, value: f64, slope: impl FnOnce() -> f64) -> Self {
+        if self.is_constant() {
+            return DualN::constant(value);
+        }
+        let k = slope();
+        DualN {
+            re: value,
+            du: self.du.map(|d| k * d),
+        }
+    }
+}
+
+impl<const N: usize> From<f64> for DualN<N> {
+    fn from(x: f64) -> Self {
+        DualN::constant(x)
+    }
+}
+
+impl<const N: usize> Add for DualN<N> {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        DualN {
+            re: self.re + o.re,
+            du: std::array::from_fn(|i| self.du[i] + o.du[i]),
+        }
+    }
+}
+
+impl<const N: usize> Sub for DualN<N> {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        DualN {
+            re: self.re - o.re,
+            du: std::array::from_fn(|i| self.du[i] - o.du[i]),
+        }
+    }
+}
+
+// The chain rule of the operation mixes the others.
+#[allow(clippy::suspicious_arithmetic_impl)]
+impl<const N: usize> Mul for DualN<N> {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        DualN {
+            re: self.re * o.re,
+            du: std::array::from_fn(|i| self.du[i] * o.re + self.re * o.du[i]),
+        }
+    }
+}
+
+// The chain rule of the operation mixes the others.
+#[allow(clippy::suspicious_arithmetic_impl)]
+impl<const N: usize> Div for DualN<N> {
+    type Output = Self;
+    fn div(self, o: Self) -> Self {
+        let q = self.re / o.re;
+        DualN {
+            re: q,
+            du: std::array::from_fn(|i| (self.du[i] - q * o.du[i]) / o.re),
+        }
+    }
+}
+
+impl<const N: usize> Neg for DualN<N> {
+    type Output = Self;
+    fn neg(self) -> Self {
+        DualN {
+            re: -self.re,
+            du: self.du.map(|d| -d),
+        }
+    }
+}
+
+impl<const N: usize> Real for DualN<N> {
+    fn value(self) -> f64 {
+        self.re
+    }
+    fn sqrt(self) -> Self {
+        let r = self.re.sqrt();
+        self.chain(r, || 1.0 / (2.0 * r))
+    }
+    fn cbrt(self) -> Self {
+        let r = self.re.cbrt();
+        self.chain(r, || 1.0 / (3.0 * r * r))
+    }
+    fn ln(self) -> Self {
+        DualN {
+            re: self.re.ln(),
+            du: self.du.map(|d| d / self.re),
+        }
+    }
+    fn exp(self) -> Self {
+        let e = self.re.exp();
+        DualN {
+            re: e,
+            du: self.du.map(|d| d * e),
+        }
+    }
+    fn sin(self) -> Self {
+        let c = self.re.cos();
+        DualN {
+            re: self.re.sin(),
+            du: self.du.map(|d| d * c),
+        }
+    }
+    fn tan(self) -> Self {
+        let t = self.re.tan();
+        DualN {
+            re: t,
+            du: self.du.map(|d| d * (1.0 + t * t)),
+        }
+    }
+    fn atan(self) -> Self {
+        let s = 1.0 + self.re * self.re;
+        DualN {
+            re: self.re.atan(),
+            du: self.du.map(|d| d / s),
+        }
+    }
+    fn powf(self, k: f64) -> Self {
+        let x = self.re;
+        self.chain(x.powf(k), || k * x.powf(k - 1.0))
+    }
+    fn lift(self, value: f64, slope: impl FnOnce() -> f64) -> Self {
+        self.chain(value, slope)
+    }
+    /// The derivative along the first direction (0 for `N = 0`).
+    fn derivative(self) -> f64 {
+        self.du.first().copied().unwrap_or(0.0)
+    }
+    /// `self (h h)`, as [`Dual`] rounds.
+    fn times_square(self, h: f64) -> Self {
+        self * DualN::constant(h * h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rounding::gamma;
+
+    fn g<T: Real>(x: T, y: T) -> T {
+        let two = T::from(2.0);
+        (x * x + two * y).sqrt() / y.cbrt() + (x / y).ln() * x.exp().sin() - y.tan().atan()
+            + x.powf(1.7)
+            - (x * y).lift((x * y).value().cos(), || -(x * y).value().sin())
+    }
+
+    #[test]
+    fn dual_n_carries_each_direction_as_a_dual_does() {
+        // The value is bitwise f64's; each direction's derivative is the one-direction
+        // dual's, to the rounding of the same chain (its operations, relative to the
+        // terms, bounded here by the derivative's magnitude times a few dozen roundings).
+        for (x, y) in [(0.3, 0.7), (0.9, 1.3), (1.4, 0.2)] {
+            let d = g(DualN::<3>::var(x, 0), DualN::<3>::var(y, 2));
+            assert_eq!(d.re.to_bits(), g(x, y).to_bits());
+            let dx = g(Dual::var(x), Dual::constant(y)).du;
+            let dy = g(Dual::constant(x), Dual::var(y)).du;
+            assert!(
+                (d.du[0] - dx).abs() <= gamma(64) * dx.abs(),
+                "{} vs {dx}",
+                d.du[0]
+            );
+            assert_eq!(d.du[1], 0.0);
+            assert!(
+                (d.du[2] - dy).abs() <= gamma(64) * dy.abs(),
+                "{} vs {dy}",
+                d.du[2]
+            );
+            assert_eq!(d.derivative(), d.du[0]);
+        }
+        // Constants stay constants, also where the slope is infinite.
+        let zero = DualN::<2>::constant(0.0);
+        assert_eq!(zero.sqrt(), zero);
+        assert_eq!(zero.cbrt(), zero);
+        assert_eq!(zero.powf(0.5), zero);
+        assert!(DualN::<2>::var(0.0, 1).sqrt().du[1].is_infinite());
+    }
+}

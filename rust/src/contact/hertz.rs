@@ -314,6 +314,48 @@ impl HertzTable {
         let ln_ = h00 * v0n + h10 * h * d0n + h01 * v1n + h11 * h * d1n;
         Ok((lm.exp(), ln_.exp()))
     }
+
+    /// The derivatives `(dm/ds, dn/ds)` of the function [`HertzTable::mn_at_log`] computes,
+    /// `s = ln(B/A)`: on the table, `m` times the slope of the cubic Hermite polynomial of
+    /// `ln m` on the same interval (`d/ds = (1/h) d/dt` of the basis
+    /// `h00' = 6 t^2 - 6 t`, `h10' = 3 t^2 - 4 t + 1`, `h01' = -h00'`, `h11' = 3 t^2 - 2 t`),
+    /// and the same for `n`; beyond the table those of the exact solution ([`mn_exact_of`],
+    /// `d/ds = (B/A) d/d(B/A)`). The polynomial is C^1 across the nodes, so either
+    /// interval's slope holds there. `ratio` is checked as for `mn_at_log`.
+    pub(crate) fn mn_slopes_at_log(&self, ratio: f64, s: f64) -> Result<(f64, f64)> {
+        let pos = s / TABLE_STEP;
+        let k = pos as usize;
+        let (Some(&[v0m, v0n, d0m, d0n]), Some(&[v1m, v1n, d1m, d1n])) =
+            (self.nodes.get(k), self.nodes.get(k.wrapping_add(1)))
+        else {
+            let (m, n) = mn_exact_of(Dual {
+                re: ratio,
+                du: ratio,
+            })?;
+            return Ok((m.du, n.du));
+        };
+        let t = pos - k as f64;
+        let h = TABLE_STEP;
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let (h00, h10, h01, h11) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            t3 - 2.0 * t2 + t,
+            -2.0 * t3 + 3.0 * t2,
+            t3 - t2,
+        );
+        let (g00, g10, g11) = (
+            6.0 * t2 - 6.0 * t,
+            3.0 * t2 - 4.0 * t + 1.0,
+            3.0 * t2 - 2.0 * t,
+        );
+        let lm = h00 * v0m + h10 * h * d0m + h01 * v1m + h11 * h * d1m;
+        let ln_ = h00 * v0n + h10 * h * d0n + h01 * v1n + h11 * h * d1n;
+        // d/ds = (1/h) d/dt; the slope terms carry h, which cancels.
+        let dlm = (g00 * (v0m - v1m)) / h + g10 * d0m + g11 * d1m;
+        let dln = (g00 * (v0n - v1n)) / h + g10 * d0n + g11 * d1n;
+        Ok((lm.exp() * dlm, ln_.exp() * dln))
+    }
 }
 
 #[cfg(test)]

@@ -271,6 +271,30 @@ impl KalkerAtNu {
         }
         out
     }
+
+    /// The derivatives `d(C11, C22, C23) / d ln(a/b)` of the spline that
+    /// [`KalkerAtNu::coefficients_at_log`] evaluates, on the same interval:
+    /// `(y_k+1 - y_k) / h + ((1 - 3 A^2) m_k + (3 B^2 - 1) m_k+1) h / 6` with
+    /// `A = (x_k+1 - x) / h`, `B = 1 - A`; 0 outside the table, where the coefficients are
+    /// clamped. At the table's ends `x = ln 0.1, ln 10` (kinks of the clamp) the slope from
+    /// inside the table.
+    pub(crate) fn slopes_at_log(&self, ln_a_over_b: f64) -> [f64; 3] {
+        let x = ln_a_over_b;
+        if !(x >= self.x[0] && x <= self.x[N_NODES - 1]) {
+            return [0.0; 3];
+        }
+        let seg = &self.intervals[self.interval(x)];
+        let h = seg.h;
+        let a = (seg.x1 - x) / h;
+        let b = 1.0 - a;
+        let mut out = [0.0; 3];
+        for c in 0..3 {
+            let [y0, y1, m0, m1] = seg.coef[c];
+            out[c] =
+                (y1 - y0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+        }
+        out
+    }
 }
 
 /// Kalker's `(C11, C22, C23)` for the semi-axis ratio `a/b > 0` and Poisson's ratio

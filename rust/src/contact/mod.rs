@@ -115,6 +115,15 @@ impl ContactModel {
         })
     }
 
+    /// The constants of [`ContactModel::patch_on`], for the derivatives of the patch:
+    /// the rail head's curvature `1/r'_r` (1/m), the shear modulus `G` (Pa), eq 11's
+    /// numerator `3 pi Q (K1 + K2)` (m^2), the Hertz method and Kalker's coefficients at
+    /// the model's Poisson's ratio.
+    pub(crate) fn constants(&self) -> (f64, f64, f64, HertzMethod, &KalkerAtNu) {
+        let c = self;
+        (c.rail_curvature, c.g, c.load_term, c.hertz, &c.kalker)
+    }
+
     /// Curvature sums `(K3, K4)` of eqs 12 and 14 (corrected), 1/m, with `cos_2yaw` the
     /// cosine of twice the wheelset's yaw angle.
     fn curvatures(&self, wheel_radius: f64, cos_2yaw: f64) -> (f64, f64) {

@@ -22,6 +22,7 @@
 //! The model's range ([`range`]): a non-positive rolling radius (Kalker's coefficients) or
 //! a yaw `|psi| >= pi/4` is an error of the right-hand side, which ends a time response.
 
+pub mod jacobian;
 pub mod range;
 
 use crate::contact::creep_law::{creep_forces_of, CreepLaw, WheelCreep};
