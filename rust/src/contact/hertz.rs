@@ -321,7 +321,7 @@ impl HertzTable {
     /// `h00' = 6 t^2 - 6 t`, `h10' = 3 t^2 - 4 t + 1`, `h01' = -h00'`, `h11' = 3 t^2 - 2 t`),
     /// and the same for `n`; beyond the table those of the exact solution ([`mn_exact_of`],
     /// `d/ds = (B/A) d/d(B/A)`). The polynomial is C^1 across the nodes, so either
-    /// interval's slope holds there. `ratio` is checked as for `mn_at_log`.
+    /// interval's slope holds there. `ratio` as for `mn_at_log`: checked by the caller.
     pub(crate) fn mn_slopes_at_log(&self, ratio: f64, s: f64) -> Result<(f64, f64)> {
         let pos = s / TABLE_STEP;
         let k = pos as usize;

@@ -580,6 +580,99 @@ mod tests {
         }
     }
 
+    /// The central differences of `f` at `x` with the steps `h` and `2h` (over the
+    /// widths the steps make in floating point).
+    fn central(f: impl Fn(f64) -> f64, x: f64, h: f64) -> (f64, f64) {
+        let d = |h: f64| (f(x + h) - f(x - h)) / ((x + h) - (x - h));
+        (d(h), d(2.0 * h))
+    }
+
+    /// Whether `slope` is the derivative that the differences `(d1, d2)` of a function of
+    /// size `size` with the step `h` estimate: within their truncation (twice
+    /// `|D(2h) - D(h)|`, as in `check`) and the rounding of the values (`noise`, relative
+    /// to `size`) over the step, plus the slope's own `gamma(32)`.
+    fn agrees(slope: f64, (d1, d2): (f64, f64), size: f64, noise: f64, h: f64) -> bool {
+        let tol = 2.0 * (d2 - d1).abs() + 3.0 * noise * size / h + gamma(32) * slope.abs();
+        (slope - d1).abs() <= tol
+    }
+
+    #[test]
+    fn table_slopes_are_the_derivatives_of_the_tables() {
+        let mut unif = uniform(7);
+        // Hertz's m, n in s = ln(B/A): near the circle, across the table and beyond its
+        // end at ln 1e6 (there the exact solution, whose root search stops within 1e-15
+        // of ln w, which moves ln m and ln n by less than that).
+        let table = HertzTable::get();
+        let end = 1e6_f64.ln();
+        for i in 0..600 {
+            let s = if i % 4 == 0 {
+                1e-3 + 0.05 * unif()
+            } else {
+                15.0 * unif()
+            };
+            let h = EPS.cbrt() * s.max(0.1);
+            if (s - end).abs() < 4.0 * h || s < 4.0 * h {
+                continue; // the switch to the exact solution, a jump of the table's error
+            }
+            let (dm, dn) = table.mn_slopes_at_log(s.exp(), s).unwrap();
+            let (m, n) = table.mn_at_log(s.exp(), s).unwrap();
+            let noise = if s > end {
+                gamma(64) + 2e-15
+            } else {
+                gamma(32)
+            };
+            let fm = central(|s| table.mn_at_log(s.exp(), s).unwrap().0, s, h);
+            let fn_ = central(|s| table.mn_at_log(s.exp(), s).unwrap().1, s, h);
+            assert!(agrees(dm, fm, m, noise, h), "m at s = {s}: {dm} vs {fm:?}");
+            assert!(
+                agrees(dn, fn_, n, noise, h),
+                "n at s = {s}: {dn} vs {fn_:?}"
+            );
+        }
+        // Kalker's spline in ln(a/b), inside the table and in its clamped ends.
+        let kalker = crate::contact::kalker::KalkerTable::get()
+            .at_nu(0.3)
+            .unwrap();
+        let (lo, hi) = (0.1_f64.ln(), 10_f64.ln());
+        for _ in 0..600 {
+            let x = 1.5 * (lo + (hi - lo) * unif());
+            let h = EPS.cbrt();
+            if (x - lo).abs() < 4.0 * h || (x - hi).abs() < 4.0 * h {
+                continue; // the kinks of the clamp
+            }
+            let slopes = kalker.slopes_at_log(x);
+            let values = kalker.coefficients_at_log(x);
+            for c in 0..3 {
+                let d = central(|x| kalker.coefficients_at_log(x)[c], x, h);
+                let size = values[c].abs();
+                assert!(agrees(slopes[c], d, size, gamma(32), h), "C{c} at {x}");
+            }
+            if x < lo || x > hi {
+                assert_eq!(slopes, [0.0; 3]);
+            }
+        }
+    }
+
+    #[test]
+    fn the_kinks_take_the_documented_side() {
+        // The exact dead band at y = delta: the clear side's slope 0 unless a branch is
+        // held, then the branch's.
+        let p = params();
+        let m = NonlinearModel::new(&p, ContactLaw::kalker(HertzMethod::Exact), 0.0).unwrap();
+        let mut x = State::zeros();
+        x[0] = p.flange_clearance;
+        x[1] = -p.flange_clearance;
+        let (free, _) = jacobian(&m, 60.0, &x, None).unwrap();
+        let (clear, _) = jacobian(&m, 60.0, &x, Some([Branch::Clear; 2])).unwrap();
+        let (held, _) = jacobian(&m, 60.0, &x, Some([Branch::Above, Branch::Below])).unwrap();
+        assert_eq!(free, clear);
+        for w in 0..2 {
+            let jump = clear[(4 + w, w)] - held[(4 + w, w)];
+            let expect = K0 * m.inv_m[w];
+            assert!((jump - expect).abs() <= gamma(4) * (expect + clear[(4 + w, w)].abs()));
+        }
+    }
+
     #[test]
     fn a_refused_state_gives_the_right_hand_sides_error() {
         let p = params();
