@@ -7,9 +7,9 @@
 //! on `V` only, so each wheelset's two wheels run once on a [`DualN`] of those five
 //! directions: the rolling radii (eq 5's conicity terms), the contact ellipse (eqs 11, 12,
 //! corrected 14) with the tabulated Hertz coefficients that the equations of motion use
-//! ([`HertzTable::mn_at_log`], its polynomial differentiated by
-//! [`HertzTable::mn_slopes_at_log`]; Shabana's fit by [`mn_shabana_of`]), Kalker's spline
-//! as [`KalkerAtNu::coefficients_at_log`] evaluates it ([`KalkerAtNu::slopes_at_log`]),
+//! (`HertzTable::mn_at_log`, its polynomial differentiated by
+//! `HertzTable::mn_slopes_at_log`; Shabana's fit by [`mn_shabana_of`]), Kalker's spline
+//! as `KalkerAtNu::coefficients_at_log` evaluates it (`KalkerAtNu::slopes_at_log`),
 //! the creepages of eq 5 (either reading, `V` in the `1/V` terms) and the creep law
 //! ([`creep_forces_of`]). The values carried are bitwise those of the `f64` right-hand side
 //! (tested), so the derivatives are those of the function it computes, to rounding.
