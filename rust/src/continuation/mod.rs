@@ -22,6 +22,7 @@
 //! passes `max_lateral`, when its amplitude returns below the start amplitude (the branch
 //! joins the straight running again) or after `max_points` points.
 
+pub mod fold;
 pub mod special;
 pub mod start;
 
@@ -153,11 +154,25 @@ pub struct BranchInfo {
     pub end: String,
 }
 
+/// A fold located exactly ([`fold::refine_fold`]).
+#[derive(Debug, Clone)]
+pub struct FoldOrbit {
+    /// The branch.
+    pub branch: usize,
+    /// The diagram point nearest to it (its special point's `row`).
+    pub row: usize,
+    /// The orbit at the fold.
+    pub orbit: Orbit,
+}
+
 /// A bifurcation diagram.
 #[derive(Debug, Clone)]
 pub struct Diagram {
     /// The points of every branch, branch after branch, each in the order followed.
     pub points: Vec<DiagramPoint>,
+    /// The orbits at the folds that were located exactly (a fold whose location failed
+    /// keeps the parabola's estimate in its special point and has none).
+    pub folds: Vec<FoldOrbit>,
     /// The special points.
     pub special: Vec<SpecialPoint>,
     /// The branches.
@@ -421,6 +436,7 @@ pub fn bifurcation_diagram(
     let threshold = model.params().flange_clearance - 0.5 * model.flange_width();
     let mut diagram = Diagram {
         points: Vec::new(),
+        folds: Vec::new(),
         special: Vec::new(),
         branches: Vec::new(),
         hopf_speeds: hopfs.iter().map(|h| h.speed).collect(),
@@ -447,8 +463,30 @@ pub fn bifurcation_diagram(
         });
         // Speeds that differ by less than this are the same to the solver's tolerance.
         let resolution = FOLD_RESOLUTION * opts.orbit.tol * hopf.speed;
-        let folds = special::folds(&orbits, &arc, resolution, first_row, branch);
+        let mut folds = special::folds(&orbits, &arc, resolution, first_row, branch);
         let fold_rows: Vec<usize> = folds.iter().map(|f| f.row).collect();
+        for f in &mut folds {
+            let k = f.row - first_row;
+            // The fold lies between the neighbours of its nearest point; a located fold
+            // far from the parabola's estimate (another fold, a failed bracket) is not used.
+            let spread = (orbits[k + 1].speed - orbits[k - 1].speed).abs()
+                + (orbits[k].speed - f.speed).abs()
+                + 1e-9 * f.speed;
+            let near = shooting.with_mesh(orbits[k].mesh.clone());
+            match fold::refine_fold(&near, &orbits[k - 1], &orbits[k + 1], check) {
+                Ok(orbit) if (orbit.speed - f.speed).abs() <= spread => {
+                    f.speed = orbit.speed;
+                    f.amplitude = orbit.peaks[0];
+                    diagram.folds.push(FoldOrbit {
+                        branch,
+                        row: f.row,
+                        orbit,
+                    });
+                }
+                Err(BogieError::Interrupted) => return Err(BogieError::Interrupted),
+                _ => {}
+            }
+        }
         diagram.special.extend(folds);
         diagram
             .special
@@ -645,5 +683,75 @@ mod tests {
             })
         };
         assert!(bifurcation_diagram(&model, (40.0, 80.0), &opts, &stop).is_err());
+    }
+}
+
+#[cfg(test)]
+mod fold_tests {
+    use super::*;
+    use crate::contact::HertzMethod;
+    use crate::orbit::Closing;
+    use crate::params::{BogieParams, PARAMS};
+
+    /// Soft lateral axlebox springs (k_y = 1e5 N/m): a subcritical branch whose fold is the
+    /// corner where the unstable cycle grazes the rear flange. The fold's speed and its
+    /// sensitivities to three parameters against central differences (1e-4 relative) of
+    /// the fold located again on the perturbed model, an independent computation (the
+    /// root of the branch's slope, not the bordered system): measured agreement 1e-9 to
+    /// 2e-7 relative, held at 1e-5 (the differences' truncation is ~1e-8 and the located
+    /// folds' noise ~1e-10 m/s).
+    #[test]
+    fn the_grazing_fold_and_its_sensitivities() {
+        let p = BogieParams {
+            flange_stiffness: 1.46e7,
+            k_y: 1e5,
+            ..BogieParams::default()
+        };
+        let law = ContactLaw::kalker(HertzMethod::Exact).with_creep_law(CreepLaw::She);
+        let model = NonlinearModel::new(&p, law, 0.0).unwrap();
+        let opts = ContinuationOptions::default();
+        let d = bifurcation_diagram(&model, (40.0, 80.0), &opts, &|| Ok(())).unwrap();
+        assert_eq!(d.branches[0].hopf_type, HopfType::Subcritical);
+        let f = &d.folds[0];
+        let nl = d.nonlinear_critical_speed().unwrap();
+        assert_eq!(nl.speed, f.orbit.speed);
+        assert!(nl.speed < d.linear_speed - 0.1);
+        assert_eq!(
+            fold::fold_kind(&model, &f.orbit),
+            fold::FoldKind::Grazing(1)
+        );
+        let (_, sens) = fold::fold_sensitivities(&model, &f.orbit, opts.orbit, &|| Ok(())).unwrap();
+        let k = f.row - d.points.iter().position(|q| q.branch == f.branch).unwrap();
+        let (left, right) = (&d.points[k - 1].orbit, &d.points[k + 1].orbit);
+        for name in ["k_y", "friction", "flange_clearance"] {
+            let i = PARAMS.iter().position(|s| s.name == name).unwrap();
+            let located = |sign: f64| {
+                let mut v = p.to_array();
+                let h = 1e-4 * v[i].abs();
+                v[i] += sign * h;
+                let other = NonlinearModel::new(&BogieParams::from_array(&v), law, 0.0).unwrap();
+                let sh = Shooting::new(&other, opts.orbit)
+                    .unwrap()
+                    .with_mesh(d.points[k].orbit.mesh.clone());
+                let solve = |o: &Orbit| {
+                    sh.solve(
+                        &o.unknowns(),
+                        &Closing::Amplitude(o.state0()[0]),
+                        Some(&o.jacobian),
+                        &|| Ok(()),
+                    )
+                    .unwrap()
+                };
+                let (l, r) = (solve(left), solve(right));
+                (fold::refine_fold(&sh, &l, &r, &|| Ok(())).unwrap().speed, h)
+            };
+            let ((up, h), (down, _)) = (located(1.0), located(-1.0));
+            let fd = (up - down) / (2.0 * h);
+            assert!(
+                (sens[i] - fd).abs() <= 1e-5 * fd.abs(),
+                "{name}: {} against {fd}",
+                sens[i]
+            );
+        }
     }
 }

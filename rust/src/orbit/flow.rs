@@ -7,7 +7,7 @@
 //! of the discrete map `x_n(x0, tau, V)`, not an approximation of those of the flow: with
 //! `Z = dx/d(x0, tau, V)` (8 x 10) each stage's slope `k = tau f(x_s)` has the derivative
 //! `K = tau J(x_s) Z_s + [0 | f(x_s) | tau f_V(x_s)]`, with `J = df/dx` and `f_V = df/dV`
-//! by central differences ([`Flow::jacobian`]). The monodromy matrix of an orbit is the
+//! exact ([`Flow::jacobian`]). The monodromy matrix of an orbit is the
 //! first eight columns of `Z` after one period. The steps need not be equal: a mesh of
 //! steps in scaled time ([`uniform`], or one adapted to the orbit, [`crate::orbit::mesh`]) is
 //! given.
@@ -45,10 +45,6 @@ pub struct FlowEnd {
     pub peaks: [f64; 4],
 }
 
-/// `cbrt(eps)`: the relative step of central differences that balances truncation
-/// (`h^2`) against rounding (`eps / h`).
-const CENTRAL_STEP: f64 = 6.055454452393343e-6;
-
 /// The most sub-steps one step is cut into at branch changes.
 const MAX_PIECES: usize = 8;
 
@@ -57,7 +53,6 @@ const MAX_PIECES: usize = 8;
 pub struct Flow<'a> {
     model: &'a NonlinearModel,
     v: f64,
-    floors: [f64; 8],
     kinks: bool,
 }
 
@@ -68,15 +63,11 @@ fn track(peaks: &mut [f64; 4], x: &State) {
 }
 
 impl<'a> Flow<'a> {
-    /// The flow of `model` at speed `v` (m/s). `scale` is the size of the motion: its
-    /// largest displacement (m or rad) and velocity (m/s or rad/s), to which the difference
-    /// steps of the Jacobian are scaled where a component is near 0.
-    pub fn new(model: &'a NonlinearModel, v: f64, scale: (f64, f64)) -> Self {
-        let (pos, vel) = (scale.0.max(1e-12), scale.1.max(1e-12));
+    /// The flow of `model` at speed `v` (m/s).
+    pub fn new(model: &'a NonlinearModel, v: f64) -> Self {
         Flow {
             model,
             v,
-            floors: [pos, pos, pos, pos, vel, vel, vel, vel],
             kinks: model.has_kinks(),
         }
     }
@@ -93,41 +84,10 @@ impl<'a> Flow<'a> {
     }
 
     /// The Jacobian `J = df/dx` (8 x 8) and `f_V = df/dV` (8) of the right-hand side at
-    /// `x` (on the branches `on`), by central differences.
-    ///
-    /// The upper half of `J` is exact (`dq/dt = q'`: `[0, I]`) and that of `f_V` is 0; the
-    /// lower halves are `(f(x + h e_j) - f(x - h e_j)) / ((x_j + h) - (x_j - h))` with
-    /// `h = cbrt(eps) max(|x_j|, floor_j)` (the floor: the motion's size), accurate to
-    /// about `1e-10` relative where `f` is smooth; at the kinks of the second derivative
-    /// (SHE's law at zero creepage, the ends of a smoothed flange) the error is of the
-    /// order of the step, which Newton's method tolerates.
+    /// `x` (on the branches `on`): exact, by dual numbers through the right-hand side's own
+    /// steps ([`NonlinearModel::jacobian`]).
     pub fn jacobian(&self, x: &State, on: Option<[Branch; 2]>) -> Result<(Mat8, State)> {
-        let mut j = Mat8::zeros();
-        for i in 0..4 {
-            j[(i, 4 + i)] = 1.0;
-        }
-        for c in 0..8 {
-            let h = CENTRAL_STEP * x[c].abs().max(self.floors[c]);
-            let mut up = *x;
-            let mut down = *x;
-            up[c] += h;
-            down[c] -= h;
-            let width = up[c] - down[c];
-            let fu = self.rhs(self.v, &up, on)?;
-            let fd = self.rhs(self.v, &down, on)?;
-            for i in 4..8 {
-                j[(i, c)] = (fu[i] - fd[i]) / width;
-            }
-        }
-        let h = CENTRAL_STEP * self.v;
-        let (vu, vd) = (self.v + h, self.v - h);
-        let fu = self.rhs(vu, x, on)?;
-        let fd = self.rhs(vd, x, on)?;
-        let mut fv = State::zeros();
-        for i in 4..8 {
-            fv[i] = (fu[i] - fd[i]) / (vu - vd);
-        }
-        Ok((j, fv))
+        self.model.jacobian(self.v, x, on)
     }
 
     /// One RK4 step of `h` (scaled time) of `x' = tau f(x)` on the branches `on`.
@@ -153,13 +113,13 @@ impl<'a> Flow<'a> {
         while !done {
             let rest = 1.0 - start;
             let end = self.step(&at, tau, rest * h, held)?;
-            let after = self.branches(&end);
-            if after == held || out.len() + 1 >= MAX_PIECES {
+            if out.len() + 1 >= MAX_PIECES {
                 out.push((rest, held));
-                done = true;
-                continue;
+                break;
             }
-            // The earliest crossing among the switching functions that changed sign.
+            // The earliest crossing among the switching functions that changed sign, or
+            // that the cubic through both ends' displacements and velocities takes across
+            // zero and back within the step (a graze).
             let g = |s: &State| self.model.switches(s);
             let g0 = g(&at);
             let g1 = g(&end);
@@ -167,11 +127,30 @@ impl<'a> Flow<'a> {
             // A sub-step that leaves the model's range reads as before the crossing; the
             // cut below then reports the error.
             let dense = |theta: f64| fraction(theta).unwrap_or(at);
-            let mut theta = 1.0_f64;
+            let span = tau * rest * h;
+            let mut theta = f64::INFINITY;
             for j in 0..4 {
-                if (g0[j] > 0.0) != (g1[j] > 0.0) {
-                    theta = theta.min(locate(&g, &dense, j, g0[j] > 0.0, g0[j], g1[j], 1e-13));
+                let before = g0[j] > 0.0;
+                if before != (g1[j] > 0.0) {
+                    theta = theta.min(locate(&g, &dense, j, before, g0[j], g1[j], 1e-13));
+                    continue;
                 }
+                let w = j / 2;
+                let Some(peak) =
+                    excursion(at[w], at[4 + w], end[w], end[4 + w], span, g0[j] - at[w])
+                else {
+                    continue;
+                };
+                let inside = g(&dense(peak))[j];
+                if (inside > 0.0) != before {
+                    let scaled = |phi: f64| dense(phi * peak);
+                    theta = theta.min(peak * locate(&g, &scaled, j, before, g0[j], inside, 1e-13));
+                }
+            }
+            if !theta.is_finite() {
+                out.push((rest, held));
+                done = true;
+                continue;
             }
             let cut = fraction(theta)?;
             out.push((theta * rest, held));
@@ -208,6 +187,18 @@ impl<'a> Flow<'a> {
             track(&mut peaks, &x);
         }
         Ok(FlowEnd { state: x, peaks })
+    }
+
+    /// The states at the start and at the end of every step of [`Flow::run`].
+    pub fn states(&self, x0: &State, tau: f64, mesh: &[f64]) -> Result<Vec<State>> {
+        let mut x = *x0;
+        let mut out = Vec::with_capacity(mesh.len() + 1);
+        out.push(x);
+        for &h in mesh {
+            x = self.advance(&x, tau, h)?;
+            out.push(x);
+        }
+        Ok(out)
     }
 
     /// The local error of each step of `mesh` along the flow from `x0`: the largest
@@ -302,6 +293,44 @@ impl<'a> Flow<'a> {
     }
 }
 
+/// Where within a step the cubic through a wheelset's displacement `y0, y1` (m) and
+/// velocity `v0, v1` (m/s) at the two ends (span `span`, s) takes the switching function
+/// `y + offset` across zero and back: the fraction of the step at the cubic's extremum
+/// beyond zero, if the function has the same sign at both ends and the extremum has the
+/// other (the earliest such extremum).
+fn excursion(y0: f64, v0: f64, y1: f64, v1: f64, span: f64, offset: f64) -> Option<f64> {
+    let (d0, d1) = (span * v0, span * v1);
+    let cubic = |t: f64| {
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+            + (t3 - 2.0 * t2 + t) * d0
+            + (-2.0 * t3 + 3.0 * t2) * y1
+            + (t3 - t2) * d1
+            + offset
+    };
+    let start = y0 + offset;
+    // The cubic's derivative in t: a t^2 + b t + c.
+    let a = 6.0 * (y0 - y1) + 3.0 * (d0 + d1);
+    let b = -6.0 * (y0 - y1) - 4.0 * d0 - 2.0 * d1;
+    let c = d0;
+    let mut roots = [f64::NAN; 2];
+    if a.abs() > 1e-300 {
+        let disc = b * b - 4.0 * a * c;
+        if disc < 0.0 {
+            return None;
+        }
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        roots = [q / a, if q != 0.0 { c / q } else { f64::NAN }];
+    } else if b != 0.0 {
+        roots[0] = -c / b;
+    }
+    roots.sort_by(f64::total_cmp);
+    roots
+        .into_iter()
+        .filter(|t| *t > 0.0 && *t < 1.0)
+        .find(|&t| (cubic(t) > 0.0) != (start > 0.0))
+}
+
 /// A uniform mesh of `n` steps over the scaled time `[0, 1]`.
 pub fn uniform(n: usize) -> Vec<f64> {
     vec![1.0 / n as f64; n]
@@ -326,7 +355,7 @@ mod tests {
 
     /// The tangents are the derivatives of the discrete map: each column against central
     /// differences of `run` (a step of 1e-6 relative: truncation ~1e-12 and rounding ~1e-10
-    /// of the column; the Jacobian's own differences add ~1e-9), on a span that crosses
+    /// of the column), on a span that crosses
     /// the smoothed flange and, with the exact dead band, the kinks. At the kinks the
     /// tangents leave out the cuts' movement (module docs), of the order of the local
     /// error: measured, 2.3e-5 of the first column with 40 steps of 2 ms and 1.5e-6 with 80
@@ -339,7 +368,7 @@ mod tests {
         for (width, steps) in [(1e-3, 40), (0.0, 160)] {
             let n = uniform(steps);
             let m = model(width);
-            let flow = Flow::new(&m, v, (1e-2, 0.2));
+            let flow = Flow::new(&m, v);
             let (_, z) = flow.run_with_tangents(&x0, tau, &n).unwrap();
             for c in 0..10 {
                 let base = match c {
@@ -355,7 +384,7 @@ mod tests {
                         9 => w += s,
                         _ => x[c] += s,
                     }
-                    Flow::new(&m, w, (1e-2, 0.2)).run(&x, t, &n).unwrap().state
+                    Flow::new(&m, w).run(&x, t, &n).unwrap().state
                 };
                 let fd = (at(h) - at(-h)) / (2.0 * h);
                 let scale = z.column(c).amax().max(fd.amax());

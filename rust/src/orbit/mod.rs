@@ -33,6 +33,10 @@ use floquet::Multipliers;
 use flow::{uniform, Flow, Tangents};
 use mesh::{equidistribute, MeshOptions};
 
+/// A Newton step that stops shrinking while below this many times the tolerance ends the
+/// iterations as converged (a grazing contact, [`Shooting::solve`]).
+const STALL: f64 = 1e3;
+
 /// How periodic orbits are discretised and solved.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitOptions {
@@ -190,7 +194,7 @@ pub struct Shooting<'a> {
 
 /// The state components' scales of a set of start states: the largest displacement for
 /// the first four, the largest velocity for the last four.
-fn state_scales(starts: &[State]) -> (f64, f64) {
+pub fn state_scales(starts: &[State]) -> (f64, f64) {
     let mut pos = 0.0_f64;
     let mut vel = 0.0_f64;
     for s in starts {
@@ -238,7 +242,7 @@ impl<'a> Shooting<'a> {
     /// The mesh that spreads the local errors along `orbit` evenly ([`mesh`]).
     pub fn adapted_mesh(&self, orbit: &Orbit) -> Result<Vec<f64>> {
         let scale = state_scales(&orbit.starts);
-        let flow = Flow::new(self.model, orbit.speed, scale);
+        let flow = Flow::new(self.model, orbit.speed);
         let mut errors = Vec::with_capacity(self.mesh.len());
         for (j, start) in orbit.starts.iter().enumerate() {
             errors.extend(flow.local_errors(start, orbit.period, self.segment(j), scale)?);
@@ -284,7 +288,7 @@ impl<'a> Shooting<'a> {
         let m = self.opts.segments;
         let (period, v) = self.check_unknowns(u)?;
         let starts = starts_of(u, m);
-        let flow = Flow::new(self.model, v, state_scales(&starts));
+        let flow = Flow::new(self.model, v);
         let mut g = vec![0.0; 8 * m];
         let mut peaks = [0.0_f64; 4];
         for j in 0..m {
@@ -308,7 +312,7 @@ impl<'a> Shooting<'a> {
         let n = 8 * m;
         let (period, v) = self.check_unknowns(u)?;
         let starts = starts_of(u, m);
-        let flow = Flow::new(self.model, v, state_scales(&starts));
+        let flow = Flow::new(self.model, v);
         let mut g = vec![0.0; n];
         let mut jac = DMatrix::zeros(n, n + 2);
         let mut tangents = Vec::with_capacity(m);
@@ -331,6 +335,11 @@ impl<'a> Shooting<'a> {
             }
         }
         Ok((g, jac, tangents, peaks))
+    }
+
+    /// The derivatives of the continuity residuals at the unknowns `u` (8 m x (8 m + 2)).
+    pub fn derivatives(&self, u: &[f64]) -> Result<DMatrix<f64>> {
+        Ok(self.linearised(u)?.1)
     }
 
     /// The monodromy matrix of the segments' tangents.
@@ -411,6 +420,13 @@ impl<'a> Shooting<'a> {
                 u[i] += damping * step[i];
             }
             if size <= self.opts.tol {
+                return self.orbit_at(&u, iteration);
+            }
+            // Where an orbit grazes the flange's dead band the discrete map is not
+            // differentiable at the scale of the kinks' location (a piece of a step
+            // appears or vanishes): Newton's steps stall there instead of shrinking. A
+            // stall below STALL times the tolerance is accepted as converged.
+            if iteration >= 5 && size <= STALL * self.opts.tol && size >= 0.5 * last_step {
                 return self.orbit_at(&u, iteration);
             }
             if iteration > 3 && size > 4.0 * last_step {
@@ -522,7 +538,7 @@ impl<'a> Shooting<'a> {
         let m = self.opts.segments;
         let mut u = Vec::with_capacity(8 * m + 2);
         let mut x = *x0;
-        let flow = Flow::new(self.model, v, state_scales(&[*x0]));
+        let flow = Flow::new(self.model, v);
         for j in 0..m {
             u.extend(x.iter().copied());
             if j + 1 < m {
@@ -548,7 +564,7 @@ pub fn onto_section(
 ) -> Result<State> {
     let h = period / steps as f64;
     let mut a = *x;
-    let flow = Flow::new(model, v, state_scales(&[*x]));
+    let flow = Flow::new(model, v);
     for _ in 0..2 * steps {
         let b = flow.run(&a, h, &[1.0])?.state;
         if a[4] > 0.0 && b[4] <= 0.0 {
