@@ -30,6 +30,7 @@ nav:
   - Guides:
       - The model: model.md
       - Sensitivities: sensitivities.md
+      - Nonlinear hunting: nonlinear.md
       - Optimisation and Monte Carlo: optimise.md
       - Errors and refused inputs: errors.md
       - Command line: cli.md

@@ -237,3 +237,16 @@ def test_no_clearance_note_for_responses_within_the_clearance() -> None:
     with_flange = br.compare_models(flanged, 65.0, 5.0, 1e-3)
     assert float(np.max(np.abs(with_flange.linear.y[:2]))) > p.flange_clearance
     assert clearance.comparison_passes(with_flange) == []
+
+
+def test_the_section_beyond_the_paper_gives_both_critical_speeds(quick_run: Path) -> None:
+    md = (quick_run / "report.md").read_text()
+    assert "## Beyond the paper: hunting as a limit cycle" in md
+    assert (quick_run / "fig11.png").stat().st_size > 1000
+    # The quick report's coarse continuation against the library's default one: the Hopf
+    # point is V_cr (to the coarse tolerance), and the type is the same.
+    p = br.BogieParams(flange_stiffness=1.46e7)
+    vcr = br.critical_speed(p, contact="kalker", creep_law="she")
+    assert f"| linear critical speed V_cr | {vcr:.4f} |" in md
+    assert f"| nonlinear critical speed V_nl | {vcr:.4f} |" in md
+    assert "**supercritical**" in md

@@ -208,3 +208,27 @@ def test_the_three_methods_agree(params, diagram, subcritical):
     assert exact <= sweep.speed <= exact + 0.5
     assert abs(ramp.speed - exact) <= 0.1
     assert sweep.linear_speed == ramp.linear_speed == br.critical_speed(params, **MODEL)
+
+
+def test_the_sensitivities_of_the_nonlinear_critical_speed(subcritical):
+    # At the grazing corner of the subcritical set (the Rust tests hold three of them
+    # against differences of the fold located again); here what a user reads.
+    s = br.nonlinear_sensitivities(SUBCRITICAL)
+    assert s.at == "graze" and s.speed == subcritical.speed
+    rows = s.ranked()
+    assert len(rows) == len(br.PARAMETERS)
+    finite = [abs(r.elasticity) for r in rows if math.isfinite(r.elasticity)]
+    assert finite == sorted(finite, reverse=True)
+    # Parameters the Kalker contact does not use have no effect.
+    assert s.d_speed["mu_x"] == 0.0 and s.d_speed["mu_y"] == 0.0
+    # A wider clearance lets the unstable cycle grow further before the flange catches it:
+    # the corner moves to lower speed.
+    assert s.d_speed["flange_clearance"] < 0.0
+    assert "dV_nl/dp" in s.table(3) and len(s.to_dict()["sensitivities"]) == len(rows)
+
+
+def test_a_supercritical_bogie_has_the_linear_sensitivities():
+    s = br.nonlinear_sensitivities(FLANGED, v_range=(50.0, 62.0), max_points=30)
+    assert s.at == "hopf" and abs(s.speed - s.linear_speed) <= 1e-8 * s.linear_speed
+    linear = br.sensitivities(FLANGED, v_max=62.0, **MODEL)
+    assert dict(s.d_speed) == dict(linear)

@@ -54,6 +54,7 @@ from .model import (
     state_matrix,
     system_matrices,
 )
+from .nonlinear_sensitivity import nonlinear_sensitivities
 from .optimise import optimise
 from .params import PARAMETERS, BogieParams, ParameterInfo
 from .periodic import bifurcation_diagram, nonlinear_critical_speed, periodic_orbit
@@ -76,6 +77,7 @@ from .results.comparison import ModelComparison
 from .results.contact import ContactPatch
 from .results.maps import CriticalSpeedGrid, StabilityMap
 from .results.monte_carlo import MonteCarloResult, Probability
+from .results.nonlinear_sensitivity import NonlinearSensitivities, NonlinearSensitivityRow
 from .results.optimisation import Iterate, ModeSwitch, OptimisationResult
 from .results.sensitivity import Sensitivities, SensitivityRow
 from .results.simulation import ContactHistory, Simulation
@@ -109,6 +111,8 @@ __all__ = [
     "MonteCarloResult",
     "NonFiniteError",
     "NonlinearCriticalSpeed",
+    "NonlinearSensitivities",
+    "NonlinearSensitivityRow",
     "NumericalError",
     "OptimisationResult",
     "ParameterInfo",
@@ -143,6 +147,7 @@ __all__ = [
     "monte_carlo",
     "mu_from_contact",
     "nonlinear_critical_speed",
+    "nonlinear_sensitivities",
     "optimise",
     "periodic_orbit",
     "plot_bifurcation_diagram",

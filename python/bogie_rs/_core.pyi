@@ -37,6 +37,7 @@ __all__ = [
     "kalker_coefficients",
     "linearised_creep",
     "mode_shape",
+    "nonlinear_sensitivities",
     "param_table",
     "periodic_orbit",
     "saturated_creep",
@@ -259,6 +260,29 @@ def simulate(
     speed_kind "constant" (values [V]), "ramp" ([v_start, v_end, rate]) or "samples" (the
     n_steps + 1 speeds). status 0: reached t_end, m = n_steps + 1; -1: left the model's
     range, m <= n_steps, message says why and when."""
+
+def nonlinear_sensitivities(
+    params: npt.NDArray[np.float64],
+    contact: tuple[str, str, str, str, float, float],
+    flange_width: float,
+    v_min: float,
+    v_max: float,
+    steps: int,
+    max_steps: int,
+    local_tol: float,
+    segments: int,
+    tol: float,
+    max_iterations: int,
+    start_amplitude: float,
+    ds: float,
+    ds_min: float,
+    ds_max: float,
+    max_points: int,
+    max_lateral: float,
+) -> dict[str, Any]:
+    """The derivatives of the nonlinear critical speed: a dict of at ("fold", "graze",
+    "hopf" or "none"), speed (m/s), d_speed (m/s per SI unit, in the order of
+    param_table(); NaN where not computed) and diagram (the dict of bifurcation_diagram)."""
 
 def periodic_orbit(
     params: npt.NDArray[np.float64],

@@ -22,11 +22,17 @@ creep law and the exact dead band of the flange (``flange_width=0``; the flange 
 
 from __future__ import annotations
 
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
 from . import _checks, _core
+from ._hunting_args import (
+    continuation_options,
+    model_args,
+    orbit_options,
+    speed_range,
+)
 from .creep_law import CreepLaw
 from .errors import NonFiniteError
 from .linear_stability import critical_speed
@@ -47,60 +53,6 @@ METHODS = ("continuation", "ramp", "sweep")
 _SETTLE_TIME = 10.0  # s, simulated to reach a hunting motion when no guess is given
 _SETTLE_DT = 1e-3  # s
 _HUNTING_FLOOR = 1e-4  # m: a peak |y_f| below this over the last seconds is no hunting
-
-
-def _count(name: str, value: object, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an integer, got {value!r}")
-    v = int(value)
-    if not low <= v <= high:
-        raise ValueError(f"{name} = {v!r} is invalid: it must be an integer in {low}..={high}")
-    return v
-
-
-def _orbit_options(
-    steps: object,
-    max_steps: object,
-    local_tol: object,
-    segments: object,
-    tol: object,
-    max_iterations: object,
-) -> tuple[int, int, float, int, float, int]:
-    seg = _count("segments", segments, 1, 64)
-    n = _count("steps", steps, 16, 1 << 20)
-    if n % seg:
-        raise ValueError(f"steps = {n!r} is invalid: it must be a multiple of segments = {seg}")
-    n_max = _count("max_steps", max_steps, n, 1 << 20)
-    lt = _checks.positive("local_tol", local_tol, "-")
-    t = _checks.positive("tol", tol, "-")
-    it = _count("max_iterations", max_iterations, 1, 1000)
-    return (n, n_max, lt, seg, t, it)
-
-
-def _model_args(
-    params: object,
-    contact: object,
-    hertz: object,
-    creepage: object,
-    creep_law: object,
-    flange_width: object,
-) -> tuple[BogieParams, _checks.ContactSpec, CreepLaw, float]:
-    p = _checks.params(params)
-    spec = _checks.contact_spec(contact, hertz, creepage, creep_law)
-    law = CreepLaw.of(creep_law)
-    width = _checks.real("flange_width", flange_width, "m")
-    if width < 0.0:
-        raise ValueError(
-            f"flange_width = {width!r} is invalid: it must be finite and >= 0 (m; 0 is the "
-            "exact dead band)"
-        )
-    if law.name == "linear" and p.flange_stiffness == 0.0:
-        raise ValueError(
-            "creep_law = 'linear' with flange_stiffness = 0 has no bounded hunting: with "
-            "linear creep forces and no flange nothing limits the amplitude; use a "
-            "saturating creep law ('she', 'polach') or set flange_stiffness > 0 (N/m)"
-        )
-    return p, spec, law, width
 
 
 def _hunting_state(
@@ -208,9 +160,9 @@ def periodic_orbit(
     NonFiniteError
         The orbit left the model's range.
     """
-    p, spec, law, width = _model_args(params, contact, hertz, creepage, creep_law, flange_width)
+    p, spec, law, width = model_args(params, contact, hertz, creepage, creep_law, flange_width)
     v = _checks.positive("V", V, "m/s")
-    opts = _orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
+    opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
     if guess is None:
         x0 = np.zeros(8)
         x0[0] = p.flange_clearance if p.flange_clearance > 0.0 else 5e-3
@@ -255,32 +207,6 @@ def periodic_orbit(
         creep_law=law,
         flange_width=width,
     )
-
-
-def _v_range(
-    p: BogieParams, v_range: object, spec: _checks.ContactSpec, law: CreepLaw
-) -> tuple[float, float]:
-    if v_range is None:
-        v_cr = critical_speed(p, contact=spec[0], hertz=spec[1], creepage=spec[2], creep_law=law)
-        if not (np.isfinite(v_cr) and v_cr > 0.0):
-            raise ValueError(
-                f"v_range is needed: the linearised model has no critical speed to centre "
-                f"the default range (0.5, 1.5) V_cr on (V_cr = {v_cr!r} m/s)"
-            )
-        return 0.5 * v_cr, 1.5 * v_cr
-    try:
-        first, second = cast(Any, v_range)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"v_range = {v_range!r} is invalid: it must be a pair (v_min, v_max) of speeds, m/s"
-        ) from None
-    lo = _checks.positive("v_range[0]", first, "m/s")
-    hi = _checks.positive("v_range[1]", second, "m/s")
-    if not lo < hi:
-        raise ValueError(
-            f"v_range = ({lo!r}, {hi!r}) is invalid: it must be an interval v_min < v_max (m/s)"
-        )
-    return lo, hi
 
 
 def bifurcation_diagram(
@@ -349,9 +275,9 @@ def bifurcation_diagram(
     ConvergenceError
         The continuation failed: the message names the step, the speed and the reason.
     """
-    p, spec, law, width = _model_args(params, contact, hertz, creepage, creep_law, flange_width)
-    lo, hi = _v_range(p, v_range, spec, law)
-    opts = _orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
+    p, spec, law, width = model_args(params, contact, hertz, creepage, creep_law, flange_width)
+    lo, hi = speed_range(p, v_range, spec, law)
+    opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
     d = _core.bifurcation_diagram(
         p.to_array(),
         spec,
@@ -359,12 +285,7 @@ def bifurcation_diagram(
         lo,
         hi,
         *opts,
-        _checks.positive("start_amplitude", start_amplitude, "m"),
-        _checks.positive("ds", ds, "-"),
-        _checks.positive("ds_min", ds_min, "-"),
-        _checks.positive("ds_max", ds_max, "-"),
-        _count("max_points", max_points, 4, 100_000),
-        _checks.positive("max_lateral", max_lateral, "m"),
+        *continuation_options(start_amplitude, ds, ds_min, ds_max, max_points, max_lateral),
     )
     return BifurcationDiagram.from_core(
         d,
@@ -425,11 +346,11 @@ def nonlinear_critical_speed(
         ``hopf_type``, ``amplitude`` and ``frequency`` at ``speed``, ``method``.
     """
     m = _checks.choice("method", method, METHODS)
-    p, spec, law, width = _model_args(params, contact, hertz, creepage, creep_law, flange_width)
+    p, spec, law, width = model_args(params, contact, hertz, creepage, creep_law, flange_width)
     if m == "continuation":
         diagram = bifurcation_diagram(
             p,
-            _v_range(p, v_range, spec, law),
+            speed_range(p, v_range, spec, law),
             contact=spec[0],
             hertz=spec[1],
             creepage=spec[2],
@@ -447,7 +368,7 @@ def nonlinear_critical_speed(
         # Without a range each method starts from its own first speed (1.05 V_cr).
         out = run(
             p,
-            v_range=None if v_range is None else _v_range(p, v_range, spec, law),
+            v_range=None if v_range is None else speed_range(p, v_range, spec, law),
             contact=spec[0],
             hertz=spec[1],
             creepage=spec[2],

@@ -193,10 +193,12 @@ def run(args: argparse.Namespace) -> int:
     v_min, v_max = _speed_range(args, contact_law, p)
     _check_plot(args.plot, args.method)
     try:
+        # Without a range given, the ramp and the sweep start at their own 1.05 V_cr.
+        own = args.method != "continuation" and args.v_min is None and args.v_max is None
         result = nonlinear_critical_speed(
             p,
             method=args.method,
-            v_range=(v_min, v_max),
+            v_range=None if own else (v_min, v_max),
             flange_width=args.flange_width,
             **contact_law,
         )
@@ -238,7 +240,8 @@ def run(args: argparse.Namespace) -> int:
         d = result.diagram
         kinds = [sp.kind for sp in d.special_points]
         special = ", ".join(f"{kinds.count(k)} {k}" for k in dict.fromkeys(kinds)) or "none"
-        print(f"diagram: {len(d)} orbits on {d.branches} branches; special points: {special}")
+        branches = f"{d.branches} branch" + ("" if d.branches == 1 else "es")
+        print(f"diagram: {len(d)} orbits on {branches}; special points: {special}")
     if args.plot:
         print(f"plot written to {args.plot}")
     return 0

@@ -18,6 +18,7 @@ from . import drawing
 from .clearance import comparison_passes
 from .drawing import IMAGE_FORMATS
 from .figures import MAPS, map_spec
+from .hunting import draw_hunting
 from .markdown import markdown_to_html
 from .sections import Computed, report_markdown
 
@@ -78,7 +79,8 @@ def write_paper_report(
     progress: bool = True,
     source: str = "the built-in default set",
 ) -> Path:
-    """Regenerate figures 2-10 of Sen (2021) and write ``report.md`` and ``report.html``.
+    """Regenerate figures 2-10 of Sen (2021), the bifurcation diagram beyond it (figure
+    11), and write ``report.md`` and ``report.html``.
 
     Parameters
     ----------
@@ -138,6 +140,11 @@ def write_paper_report(
         ("fig04: eigenvalues over speed", fig04),
     ]
     steps += [(f"fig{s.fig:02d}: map {s.x_name} x {s.y_name}", map_step(s.fig)) for s in MAPS]
+
+    def fig11() -> None:
+        results["hunting"] = draw_hunting(p, out, fmts, quick)
+
+    steps.append(("fig11: bifurcation diagram (beyond the paper)", fig11))
     bar = _Progress(len(steps) + 1, progress)
     for label, fn in steps:
         t0 = time.perf_counter()
@@ -150,7 +157,12 @@ def write_paper_report(
     t0 = time.perf_counter()
     passes = [*comparison_passes(results["cmp55"]), *comparison_passes(results["cmp65"])]
     computed = Computed(
-        results["cmp55"], results["cmp65"], results["long65"], results["maps"], passes
+        results["cmp55"],
+        results["cmp65"],
+        results["long65"],
+        results["maps"],
+        passes,
+        results["hunting"],
     )
     md = report_markdown(p, source, quick, n_grid, fmts, computed, timings, t_start)
     md_path = out / "report.md"

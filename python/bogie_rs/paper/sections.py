@@ -21,6 +21,7 @@ from ..model import eigenvalues, modal_properties
 from ..simulate import DEFAULT_X0
 from .clearance import ClearancePass, clearance_note
 from .figures import KMH_PER_MS, MAPS, PAPER_STATEMENTS, PAPER_VCR
+from .hunting import Hunting, hunting_section
 from .trends import (
     DIRECTION_HOLDS,
     DIRECTION_PARTLY,
@@ -54,6 +55,8 @@ class Computed:
     clearance: Sequence[ClearancePass] = field(default_factory=tuple)
     """The responses of figures 2-3 that pass the flange clearance without a flange
     (:func:`.clearance.comparison_passes`); empty if none does."""
+    hunting: Hunting | None = None
+    """The section beyond the paper (:mod:`.hunting`), if computed."""
 
 
 def _fmt(x: float, spec: str) -> str:
@@ -387,6 +390,7 @@ def report_markdown(
         *_time_responses(computed, img),
         *_map_method(n_grid),
         *_map_figures(computed, img),
+        *(hunting_section(computed.hunting, img) if computed.hunting is not None else []),
         *_errata(),
         *_timing(timings, t_start),
     ]

@@ -8,6 +8,7 @@ use pyo3::types::PyDict;
 
 use super::convert::{contact_law, params_from, ContactSpec};
 use super::errors;
+use crate::continuation::fold::{fold_sensitivities, FoldKind};
 use crate::continuation::{bifurcation_diagram as diagram_of, ContinuationOptions, Diagram};
 use crate::error::{BogieError, Result};
 use crate::integrate::State;
@@ -216,9 +217,76 @@ fn bifurcation_diagram<'py>(
     diagram_dict(py, &diagram)
 }
 
+/// The derivatives of the nonlinear critical speed of the diagram over `(v_min, v_max)`
+/// with respect to every parameter: a dict of `at` ("fold": a smooth fold, "graze": the
+/// corner where an orbit grazes a flange, "hopf": the Hopf point itself, the caller's
+/// linear sensitivities apply; "none": no stable orbit), `speed` (m/s), `d_speed` (m/s per
+/// SI unit, in the order of `param_table()`; NaN where not computed) and `diagram` (the
+/// dict of `bifurcation_diagram`).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+fn nonlinear_sensitivities<'py>(
+    py: Python<'py>,
+    params: PyReadonlyArray1<'py, f64>,
+    contact: ContactSpec,
+    flange_width: f64,
+    v_min: f64,
+    v_max: f64,
+    steps: usize,
+    max_steps: usize,
+    local_tol: f64,
+    segments: usize,
+    tol: f64,
+    max_iterations: usize,
+    start_amplitude: f64,
+    ds: f64,
+    ds_min: f64,
+    ds_max: f64,
+    max_points: usize,
+    max_lateral: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params_from(&params);
+    let opts = ContinuationOptions {
+        orbit: orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations),
+        start_amplitude,
+        ds,
+        ds_min,
+        ds_max,
+        max_points,
+        max_lateral,
+    };
+    let (diagram, at, speed, d_speed) = errors::run_interruptible(py, move |interrupt| {
+        let p = p?;
+        let model = NonlinearModel::new(&p, contact_law(&contact)?, flange_width)?;
+        let check = || interrupt.check();
+        let d = diagram_of(&model, (v_min, v_max), &opts, &check)?;
+        let nan = [f64::NAN; crate::params::N_PARAMS];
+        let Some(nl) = d.nonlinear_critical_speed() else {
+            return Ok((d, "none", f64::NAN, nan));
+        };
+        let fold = d.folds.iter().find(|f| f.orbit.speed == nl.speed);
+        let Some(fold) = fold else {
+            return Ok((d, "hopf", nl.speed, nan));
+        };
+        let (kind, sens) = fold_sensitivities(&model, &fold.orbit, opts.orbit, &check)?;
+        let at = match kind {
+            FoldKind::Smooth => "fold",
+            FoldKind::Grazing(_) => "graze",
+        };
+        Ok((d, at, nl.speed, sens))
+    })?;
+    let out = PyDict::new(py);
+    out.set_item("at", at)?;
+    out.set_item("speed", speed)?;
+    out.set_item("d_speed", Array1::from(d_speed.to_vec()).into_pyarray(py))?;
+    out.set_item("diagram", diagram_dict(py, &diagram)?)?;
+    Ok(out)
+}
+
 /// Registers the functions on the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(periodic_orbit, m)?)?;
     m.add_function(wrap_pyfunction!(bifurcation_diagram, m)?)?;
+    m.add_function(wrap_pyfunction!(nonlinear_sensitivities, m)?)?;
     Ok(())
 }
