@@ -693,22 +693,13 @@ mod fold_tests {
     use crate::orbit::Closing;
     use crate::params::{BogieParams, PARAMS};
 
-    /// Soft lateral axlebox springs (k_y = 1e5 N/m): a subcritical branch whose fold is the
-    /// corner where the unstable cycle grazes the rear flange. The fold's speed and its
-    /// sensitivities to three parameters against central differences (1e-4 relative) of
-    /// the fold located again on the perturbed model, an independent computation (the
-    /// root of the branch's slope, not the bordered system): measured agreement 1e-9 to
-    /// 2e-7 relative, held at 1e-5 (the differences' truncation is ~1e-8 and the located
-    /// folds' noise ~1e-10 m/s).
-    #[test]
-    fn the_grazing_fold_and_its_sensitivities() {
-        let p = BogieParams {
-            flange_stiffness: 1.46e7,
-            k_y: 1e5,
-            ..BogieParams::default()
-        };
+    /// The fold of `p`'s branch (Kalker, SHE, the dead band), its kind, and its speed's
+    /// sensitivities to `names` against central differences (1e-4 relative) of the fold
+    /// located again on the perturbed model, an independent computation (the root of the
+    /// branch's slope, not the bordered system), within `rel`.
+    fn check_fold(p: &BogieParams, kind: fold::FoldKind, names: &[&str], rel: f64) {
         let law = ContactLaw::kalker(HertzMethod::Exact).with_creep_law(CreepLaw::She);
-        let model = NonlinearModel::new(&p, law, 0.0).unwrap();
+        let model = NonlinearModel::new(p, law, 0.0).unwrap();
         let opts = ContinuationOptions::default();
         let d = bifurcation_diagram(&model, (40.0, 80.0), &opts, &|| Ok(())).unwrap();
         assert_eq!(d.branches[0].hopf_type, HopfType::Subcritical);
@@ -716,15 +707,12 @@ mod fold_tests {
         let nl = d.nonlinear_critical_speed().unwrap();
         assert_eq!(nl.speed, f.orbit.speed);
         assert!(nl.speed < d.linear_speed - 0.1);
-        assert_eq!(
-            fold::fold_kind(&model, &f.orbit),
-            fold::FoldKind::Grazing(1)
-        );
+        assert_eq!(fold::fold_kind(&model, &f.orbit), kind);
         let (_, sens) = fold::fold_sensitivities(&model, &f.orbit, opts.orbit, &|| Ok(())).unwrap();
         let k = f.row - d.points.iter().position(|q| q.branch == f.branch).unwrap();
         let (left, right) = (&d.points[k - 1].orbit, &d.points[k + 1].orbit);
-        for name in ["k_y", "friction", "flange_clearance"] {
-            let i = PARAMS.iter().position(|s| s.name == name).unwrap();
+        for name in names {
+            let i = PARAMS.iter().position(|s| s.name == *name).unwrap();
             let located = |sign: f64| {
                 let mut v = p.to_array();
                 let h = 1e-4 * v[i].abs();
@@ -748,10 +736,44 @@ mod fold_tests {
             let ((up, h), (down, _)) = (located(1.0), located(-1.0));
             let fd = (up - down) / (2.0 * h);
             assert!(
-                (sens[i] - fd).abs() <= 1e-5 * fd.abs(),
+                (sens[i] - fd).abs() <= rel * fd.abs(),
                 "{name}: {} against {fd}",
                 sens[i]
             );
         }
+    }
+
+    /// Soft lateral axlebox springs (k_y = 1e5 N/m): a subcritical branch whose fold is the
+    /// corner where the unstable cycle grazes the rear flange. Measured agreement with the
+    /// differences 1e-9 to 2e-7 relative, held at 1e-5 (their truncation is ~1e-8 and the
+    /// located folds' noise ~1e-10 m/s).
+    #[test]
+    fn the_grazing_fold_and_its_sensitivities() {
+        let p = BogieParams {
+            flange_stiffness: 1.46e7,
+            k_y: 1e5,
+            ..BogieParams::default()
+        };
+        check_fold(
+            &p,
+            fold::FoldKind::Grazing(1),
+            &["k_y", "friction", "flange_clearance"],
+            1e-5,
+        );
+    }
+
+    /// With low friction (0.1) the same bogie folds before either flange is reached: a
+    /// smooth fold, whose sensitivities come from the adjoint. Measured agreement 4e-8 to
+    /// 1.4e-7 for these parameters (friction moves this fold too little, 1.8e-3 m/s per
+    /// unit, for its differences to resolve it).
+    #[test]
+    fn a_smooth_fold_and_its_sensitivities() {
+        let p = BogieParams {
+            flange_stiffness: 1.46e7,
+            k_y: 1e5,
+            friction: 0.1,
+            ..BogieParams::default()
+        };
+        check_fold(&p, fold::FoldKind::Smooth, &["k_y", "delta0", "m_r"], 1e-5);
     }
 }

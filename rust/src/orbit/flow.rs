@@ -45,6 +45,9 @@ pub struct FlowEnd {
     pub peaks: [f64; 4],
 }
 
+/// The pieces of a step: fractions of it and the branches held on each.
+type Pieces = Vec<(f64, Option<[Branch; 2]>)>;
+
 /// The most sub-steps one step is cut into at branch changes.
 const MAX_PIECES: usize = 8;
 
@@ -102,17 +105,23 @@ impl<'a> Flow<'a> {
 
     /// The pieces of a step of `h` from `x`: fractions of the step and the branches held
     /// on each, cut where the branch changes (module docs).
-    fn pieces(&self, x: &State, tau: f64, h: f64) -> Result<Vec<(f64, Option<[Branch; 2]>)>> {
+    ///
+    /// `first` is the end of the whole step on the start's branches if the caller has it.
+    /// Returns the pieces and the state at the end of the step.
+    fn pieces(&self, x: &State, tau: f64, h: f64, first: Option<State>) -> Result<(Pieces, State)> {
         let on = self.branches(x);
-        if !self.kinks {
-            return Ok(vec![(1.0, on)]);
-        }
-        let mut out = Vec::with_capacity(2);
+        let mut out = Pieces::new();
         let (mut at, mut start, mut done) = (*x, 0.0_f64, false);
         let mut held = on;
+        let mut first = first;
+        let mut last = *x;
         while !done {
             let rest = 1.0 - start;
-            let end = self.step(&at, tau, rest * h, held)?;
+            let end = match first.take() {
+                Some(end) => end,
+                None => self.step(&at, tau, rest * h, held)?,
+            };
+            last = end;
             if out.len() + 1 >= MAX_PIECES {
                 out.push((rest, held));
                 break;
@@ -156,12 +165,13 @@ impl<'a> Flow<'a> {
             out.push((theta * rest, held));
             start += theta * rest;
             at = cut;
+            last = cut;
             held = self.branches(&at);
             if theta >= 1.0 {
                 done = true;
             }
         }
-        Ok(out)
+        Ok((out, last))
     }
 
     /// One step of `h` (scaled time) from `x`, cut where a flange branch changes.
@@ -169,11 +179,8 @@ impl<'a> Flow<'a> {
         if !self.kinks {
             return self.step(x, tau, h, None);
         }
-        let mut x = *x;
-        for (fraction, on) in self.pieces(&x, tau, h)? {
-            x = self.step(&x, tau, fraction * h, on)?;
-        }
-        Ok(x)
+        // The pieces' own sub-steps end where the step ends: their last state is it.
+        Ok(self.pieces(x, tau, h, None)?.1)
     }
 
     /// The RK4 map over the span `tau` (s) from `x0`, with the steps `mesh` in scaled time
@@ -280,13 +287,21 @@ impl<'a> Flow<'a> {
         let mut peaks = [0.0; 4];
         track(&mut peaks, &x);
         for &h in mesh {
+            // The whole step on the start's branches (its state is the plain step's); cut
+            // only where the pieces say so.
+            let on = self.branches(&x);
+            let (end, dz) = self.step_with_tangents(&x, &z, tau, h, on)?;
             if self.kinks {
-                for (fraction, on) in self.pieces(&x, tau, h)? {
-                    (x, z) = self.step_with_tangents(&x, &z, tau, fraction * h, on)?;
+                let (pieces, _) = self.pieces(&x, tau, h, Some(end))?;
+                if pieces.len() > 1 {
+                    for (fraction, held) in pieces {
+                        (x, z) = self.step_with_tangents(&x, &z, tau, fraction * h, held)?;
+                    }
+                    track(&mut peaks, &x);
+                    continue;
                 }
-            } else {
-                (x, z) = self.step_with_tangents(&x, &z, tau, h, None)?;
             }
+            (x, z) = (end, dz);
             track(&mut peaks, &x);
         }
         Ok((FlowEnd { state: x, peaks }, z))
