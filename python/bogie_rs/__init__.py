@@ -76,6 +76,7 @@ from .results.comparison import ModelComparison
 from .results.contact import ContactPatch
 from .results.maps import CriticalSpeedGrid, StabilityMap
 from .results.monte_carlo import MonteCarloResult, Probability
+from .results.nonlinear_map import NonlinearStabilityMap
 from .results.optimisation import Iterate, ModeSwitch, OptimisationResult
 from .results.sensitivity import Sensitivities, SensitivityRow
 from .results.simulation import ContactHistory, Simulation
@@ -109,6 +110,7 @@ __all__ = [
     "MonteCarloResult",
     "NonFiniteError",
     "NonlinearCriticalSpeed",
+    "NonlinearStabilityMap",
     "NumericalError",
     "OptimisationResult",
     "ParameterInfo",

@@ -37,6 +37,7 @@ __all__ = [
     "kalker_coefficients",
     "linearised_creep",
     "mode_shape",
+    "nonlinear_stability_map",
     "param_table",
     "periodic_orbit",
     "saturated_creep",
@@ -303,6 +304,40 @@ def bifurcation_diagram(
     steps; special ((kind, speed, row, amplitude, branch) tuples), hopf_speeds,
     linear_speed, hopf_type and branch_end (one per branch), v_range and nonlinear_speed
     ((speed, row, amplitude, frequency) or None)."""
+
+def nonlinear_stability_map(
+    base: npt.NDArray[np.float64],
+    axis_indices: list[int],
+    axis_values: list[npt.NDArray[np.float64]],
+    start: int,
+    stop: int,
+    contact: tuple[str, str, str, str, float, float],
+    flange_width: float,
+    v_max: float,
+    v_factors: tuple[float, float],
+    steps: int,
+    max_steps: int,
+    local_tol: float,
+    segments: int,
+    tol: float,
+    max_iterations: int,
+    start_amplitude: float,
+    ds: float,
+    ds_min: float,
+    ds_max: float,
+    max_points: int,
+    max_lateral: float,
+    threads: int | None = None,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.int8],
+    npt.NDArray[np.float64],
+]:
+    """V_cr, V_nl (m/s), the kind code (0 supercritical, 1 subcritical, 2 no Hopf point, 3
+    failed) and the peak |y_f| at V_nl (m) at flat indices start..stop of a row-major
+    parameter grid, each point's speeds over (v_factors[0], v_factors[1]) V_cr, on
+    `threads` worker threads (None: all cores)."""
 
 def simd_kernels() -> str:
     """The Rust kernels in use: "avx2" or "portable" (no AVX2, or BOGIE_RS_PORTABLE set)."""

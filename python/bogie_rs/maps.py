@@ -20,22 +20,30 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence, Sized
+from typing import Any, Literal, overload
 
 import numpy as np
 
 from . import _checks, batch
 from .creep_law import CreepLaw
 from .linear_stability import DEFAULT_V_MAX
+from .nonlinear_maps import nonlinear_stability_map
 from .params import BogieParams
 from .results.maps import CriticalSpeedGrid, StabilityMap
+from .results.nonlinear_map import NonlinearStabilityMap
 
 __all__ = [
+    "KINDS",
     "CriticalSpeedGrid",
+    "NonlinearStabilityMap",
     "StabilityMap",
     "critical_speed_grid",
     "critical_speeds",
     "stability_map",
 ]
+
+KINDS = ("linear", "nonlinear")
+"""The kinds of :func:`stability_map`."""
 
 
 def _axis(name: str, values: object, what: str) -> tuple[int, np.ndarray]:
@@ -203,6 +211,7 @@ def critical_speeds(
     )
 
 
+@overload
 def stability_map(
     params: BogieParams,
     x_name: str,
@@ -218,8 +227,58 @@ def stability_map(
     progress: bool | None = None,
     client: object | None = None,
     threads: int | None = None,
-) -> StabilityMap:
-    """The critical speed over a grid of two parameters of ``params``.
+    kind: Literal["linear"] = "linear",
+    flange_width: float = 0.0,
+    v_factors: tuple[float, float] = (0.7, 1.3),
+    **options: Any,
+) -> StabilityMap: ...
+
+
+@overload
+def stability_map(
+    params: BogieParams,
+    x_name: str,
+    x_values: Sequence[float] | np.ndarray,
+    y_name: str,
+    y_values: Sequence[float] | np.ndarray,
+    *,
+    v_max: float = DEFAULT_V_MAX,
+    contact: str = "simplified",
+    hertz: str = "exact",
+    creepage: str = "paper",
+    creep_law: str | CreepLaw = "linear",
+    progress: bool | None = None,
+    client: object | None = None,
+    threads: int | None = None,
+    kind: Literal["nonlinear"],
+    flange_width: float = 0.0,
+    v_factors: tuple[float, float] = (0.7, 1.3),
+    **options: Any,
+) -> NonlinearStabilityMap: ...
+
+
+def stability_map(
+    params: BogieParams,
+    x_name: str,
+    x_values: Sequence[float] | np.ndarray,
+    y_name: str,
+    y_values: Sequence[float] | np.ndarray,
+    *,
+    v_max: float = DEFAULT_V_MAX,
+    contact: str = "simplified",
+    hertz: str = "exact",
+    creepage: str = "paper",
+    creep_law: str | CreepLaw = "linear",
+    progress: bool | None = None,
+    client: object | None = None,
+    threads: int | None = None,
+    kind: str = "linear",
+    flange_width: float = 0.0,
+    v_factors: tuple[float, float] = (0.7, 1.3),
+    **options: Any,
+) -> StabilityMap | NonlinearStabilityMap:
+    """The critical speed over a grid of two parameters of ``params``: the linear one, or
+    the nonlinear one beside it.
 
     Parameters
     ----------
@@ -241,12 +300,52 @@ def stability_map(
         Run the chunks there (see :func:`critical_speed_grid`).
     threads : int or None
         Rust threads for each chunk, >= 1; ``None``: all cores (see
-        :func:`critical_speed_grid`).
+        :func:`critical_speed_grid`). The result does not depend on it.
+    kind : {"linear", "nonlinear"}
+        ``"linear"``: the linear critical speed V_cr (the Hopf pencil, exact).
+        ``"nonlinear"``: at every point also the nonlinear critical speed V_nl, the
+        lowest speed of a stable hunting motion, from the bifurcation diagram over
+        ``v_factors`` times that point's V_cr (:func:`bogie_rs.nonlinear_critical_speed`
+        with ``method="continuation"``), and the type of the Hopf bifurcation. Hunting is
+        bounded only with a saturating creep law or the flange: pass
+        ``contact="kalker", creep_law="she"`` (or ``"polach"``) and/or
+        ``flange_stiffness > 0`` in ``params``; the defaults (a linear creep law, no
+        flange) are refused. The points run on ``threads`` worker threads, each alone
+        (bitwise the same map for any thread count), Ctrl-C stops the map; ``progress``
+        and ``client`` are for ``kind="linear"`` only.
+    flange_width : float
+        ``kind="nonlinear"``: the smoothing width of the flange law, m (0: the exact dead
+        band; see :func:`bogie_rs.periodic_orbit`).
+    v_factors : (float, float)
+        ``kind="nonlinear"``: each point's speed range is ``(lo V_cr, hi V_cr)``,
+        ``0 < lo < 1 < hi``. A stable orbit below ``lo V_cr`` is not seen (V_nl NaN
+        there if none is found above it), nor a branch that folds back above ``hi V_cr``.
+    **options
+        ``kind="nonlinear"``: the continuation options of
+        :func:`bogie_rs.bifurcation_diagram` (``steps``, ``max_steps``, ``local_tol``,
+        ``segments``, ``tol``, ``max_iterations``, ``start_amplitude``, ``ds``,
+        ``ds_min``, ``ds_max``, ``max_points``, ``max_lateral``). The map's defaults,
+        :data:`bogie_rs.nonlinear_maps.MAP_CONTINUATION`, are coarser orbits than the
+        diagram's (``steps=32, max_steps=512, local_tol=1e-6, tol=1e-7``), some ten times
+        faster; on the default bogie with Kalker's contact and SHE's law (k_y from 5e4 to
+        1e6 N/m, friction 0.15 to 0.4) they moved V_nl by at most 4.2e-4 m/s from the
+        diagram's defaults. Pass those defaults for the full accuracy.
 
     Returns
     -------
-    StabilityMap
-        With ``vcr`` of shape ``(len(x_values), len(y_values))``.
+    StabilityMap or NonlinearStabilityMap
+        ``kind="linear"``: a :class:`~bogie_rs.StabilityMap` with ``vcr`` of shape
+        ``(len(x_values), len(y_values))``. ``kind="nonlinear"``: a
+        :class:`~bogie_rs.NonlinearStabilityMap` with ``vnl``, ``vcr``, ``hopf_type``
+        (``"supercritical"``, ``"subcritical"``, ``"none"`` where V_cr is infinite or 0,
+        ``"failed"`` where the continuation failed: NaN V_nl, counted by ``failed``),
+        ``amplitude`` and ``margin`` (``vcr - vnl``), each of that shape.
+
+    Raises
+    ------
+    ValueError
+        Invalid input; ``kind="nonlinear"`` with a linear creep law and no flange (no
+        bounded hunting); nonlinear options with ``kind="linear"``.
 
     Examples
     --------
@@ -256,11 +355,40 @@ def stability_map(
     >>> m.vcr.shape
     (5, 4)
     """
+    kind = _checks.choice("kind", kind, KINDS)
     if x_name == y_name:
         raise ValueError(f"x_name and y_name must differ, got {x_name!r} twice")
-    _, x = _axis(x_name, x_values, "x_values")
-    _, y = _axis(y_name, y_values, "y_values")
+    xi, x = _axis(x_name, x_values, "x_values")
+    yi, y = _axis(y_name, y_values, "y_values")
     p = _checks.params(params)
+    if kind == "nonlinear":
+        for name, value in (("progress", progress), ("client", client)):
+            if value:
+                raise ValueError(f"{name}= is for kind='linear' only, got {value!r}")
+        return nonlinear_stability_map(
+            p,
+            (x_name, xi, x),
+            (y_name, yi, y),
+            v_max=v_max,
+            contact=contact,
+            hertz=hertz,
+            creepage=creepage,
+            creep_law=creep_law,
+            flange_width=flange_width,
+            v_factors=v_factors,
+            threads=batch.check_threads(threads),
+            options=options,
+        )
+    given = sorted(options) + [
+        name
+        for name, value, default in (
+            ("flange_width", flange_width, 0.0),
+            ("v_factors", v_factors, (0.7, 1.3)),
+        )
+        if value != default
+    ]
+    if given:
+        raise ValueError(f"{given[0]}= is for kind='nonlinear' only")
     grid = critical_speed_grid(
         p,
         {x_name: x, y_name: y},

@@ -22,6 +22,7 @@
 //! passes `max_lateral`, when its amplitude returns below the start amplitude (the branch
 //! joins the straight running again) or after `max_points` points.
 
+pub mod grid;
 pub mod special;
 pub mod start;
 

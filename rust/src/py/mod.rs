@@ -8,6 +8,7 @@ mod convert;
 mod errors;
 mod flange;
 mod hunting;
+mod nonlinear_map;
 mod orbit;
 mod simulation;
 
@@ -462,6 +463,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     flange::register(m)?;
     hunting::register(m)?;
+    nonlinear_map::register(m)?;
     simulation::register(m)?;
     orbit::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
