@@ -2,6 +2,7 @@
 
     python benches/bench_nonlinear_map.py              # after `pip install .`; ~1 minute
     python benches/bench_nonlinear_map.py --n 10 --threads 1
+    python benches/bench_nonlinear_map.py --v-factors 0.7 1.05
 
 The task: ``stability_map(..., kind="nonlinear")`` on the default bogie with Kalker's
 contact and Shen-Hedrick-Elkins saturation, k_y from 5e4 to 5e5 N/m (geometric; the soft
@@ -30,6 +31,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=20, help="values per axis")
     parser.add_argument("--threads", type=int, default=None, help="worker threads")
+    parser.add_argument(
+        "--v-factors",
+        type=float,
+        nargs=2,
+        default=(0.7, 1.3),
+        metavar=("LO", "HI"),
+        help="each point's speed range in factors of its V_cr",
+    )
     args = parser.parse_args()
     ky = np.geomspace(5e4, 5e5, args.n)
     friction = np.linspace(0.15, 0.4, args.n)
@@ -44,13 +53,18 @@ def main() -> None:
         contact="kalker",
         creep_law="she",
         threads=args.threads,
+        v_factors=tuple(args.v_factors),
     )
     elapsed = time.perf_counter() - start
     assert isinstance(m, br.NonlinearStabilityMap)
     n = m.vnl.size
     threads = args.threads or os.cpu_count()
     print(f"bogie_rs {br.__version__}, {platform.machine()}, {threads} threads")
-    print(f"{args.n} x {args.n} nonlinear map: {elapsed:.1f} s, {n / elapsed:.2f} points/s")
+    lo, hi = args.v_factors
+    print(
+        f"{args.n} x {args.n} nonlinear map over ({lo:g}, {hi:g}) V_cr: {elapsed:.1f} s, "
+        f"{n / elapsed:.2f} points/s"
+    )
     target = TARGET_TIME * (n / 400)
     verdict = "meets" if elapsed < target else "misses"
     print(f"  {verdict} the target of {target:.0f} s")

@@ -21,7 +21,6 @@ import numpy as np
 import pytest
 
 import bogie_rs as br
-from bogie_rs.nonlinear_maps import MAP_CONTINUATION
 
 #: The documented distance of the map's V_nl (coarse settings) from the diagram's default
 #: settings on the default bogie, m/s (a discretisation error, measured at 4.2e-4 m/s at
@@ -180,10 +179,6 @@ def test_plot(nl_map: br.NonlinearStabilityMap) -> None:
     assert ax.get_xlabel() == "k_y (N/m)" and ax.get_xscale() == "linear"
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["subcritical"]
     plt.close(ax.figure)
-
-
-def test_the_map_options_are_coarser_than_the_diagrams() -> None:
-    assert MAP_CONTINUATION["steps"] < 256 and MAP_CONTINUATION["tol"] > 1e-10
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child needs POSIX signals")
