@@ -326,7 +326,7 @@ def stability_map(
         ``segments``, ``tol``, ``max_iterations``, ``start_amplitude``, ``ds``,
         ``ds_min``, ``ds_max``, ``max_points``, ``max_lateral``). The map's defaults,
         :data:`bogie_rs.nonlinear_maps.MAP_CONTINUATION`, are coarser orbits than the
-        diagram's (``steps=32, max_steps=512, local_tol=1e-6, tol=1e-7``), some ten times
+        diagram's (``steps=32, max_steps=512, local_tol=1e-6, tol=1e-7``), over ten times
         faster; on the default bogie with Kalker's contact and SHE's law (k_y from 5e4 to
         1e6 N/m, friction 0.15 to 0.4) they moved V_nl by at most 4.2e-4 m/s from the
         diagram's defaults. Pass those defaults for the full accuracy.

@@ -46,7 +46,7 @@ MAP_CONTINUATION: dict[str, Any] = {
 """The continuation options of a nonlinear map: coarser orbits than those of
 :func:`bogie_rs.bifurcation_diagram` (32 first steps a period instead of 256, at most 512
 on the adapted mesh instead of 8192, local error 1e-6 instead of 1e-12, Newton tolerance
-1e-7 instead of 1e-10; the continuation's own options are the diagram's), some ten times
+1e-7 instead of 1e-10; the continuation's own options are the diagram's), over ten times
 faster. On the default bogie with Kalker's contact and SHE's law they moved V_nl by at
 most 4.2e-4 m/s from the diagram's defaults at the ten points measured (k_y 5e4 to 1e6
 N/m, friction 0.15 to 0.4, sub- and supercritical)."""
