@@ -77,6 +77,7 @@ from .results.comparison import ModelComparison
 from .results.contact import ContactPatch
 from .results.maps import CriticalSpeedGrid, StabilityMap
 from .results.monte_carlo import MonteCarloResult, Probability
+from .results.nonlinear_map import NonlinearStabilityMap
 from .results.nonlinear_sensitivity import NonlinearSensitivities, NonlinearSensitivityRow
 from .results.optimisation import Iterate, ModeSwitch, OptimisationResult
 from .results.sensitivity import Sensitivities, SensitivityRow
@@ -113,6 +114,7 @@ __all__ = [
     "NonlinearCriticalSpeed",
     "NonlinearSensitivities",
     "NonlinearSensitivityRow",
+    "NonlinearStabilityMap",
     "NumericalError",
     "OptimisationResult",
     "ParameterInfo",

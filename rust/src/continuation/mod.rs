@@ -23,6 +23,7 @@
 //! joins the straight running again) or after `max_points` points.
 
 pub mod fold;
+pub mod grid;
 pub mod special;
 pub mod start;
 
