@@ -9,13 +9,12 @@ checks a signal waits until the run returns: tens of seconds for the runs below.
 from __future__ import annotations
 
 import signal
-import subprocess
 import sys
-import textwrap
 import time
 from pathlib import Path
 
 import pytest
+from signals import interrupt
 
 import bogie_rs as br
 
@@ -34,37 +33,9 @@ RUNS = {
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child needs POSIX signals")
 @pytest.mark.parametrize("options", RUNS.values(), ids=list(RUNS))
 def test_ctrl_c_stops_a_long_simulation_within_half_a_second(tmp_path: Path, options: str) -> None:
-    # The child restores Python's Ctrl-C handler: a shell that starts the suite in the
-    # background (no job control) leaves SIGINT ignored, and children inherit that.
-    script = textwrap.dedent(
-        f"""
-        import signal
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-        import bogie_rs as br
-        p = br.BogieParams()
-        print("started", flush=True)
-        try:
-            br.simulate(p, 50.0, 1670.0, 1e-4, {options})
-        except KeyboardInterrupt:
-            print("interrupted", flush=True)
-        else:
-            print("finished", flush=True)
-        """
+    line, elapsed = interrupt(
+        f"br.simulate(p, 50.0, 1670.0, 1e-4, {options})", tmp_path, setup="p = br.BogieParams()"
     )
-    with subprocess.Popen(
-        [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, cwd=tmp_path
-    ) as proc:
-        try:
-            assert proc.stdout is not None
-            assert proc.stdout.readline().strip() == "started"
-            time.sleep(1.0)  # inside the run: it lasts tens of seconds
-            sent = time.monotonic()
-            proc.send_signal(signal.SIGINT)
-            line = proc.stdout.readline().strip()  # blocks until the child answers
-            elapsed = time.monotonic() - sent
-            proc.wait(timeout=30)
-        finally:
-            proc.kill()  # a child that ignored the signal would run on for a minute
     assert line == "interrupted"
     assert elapsed < STOP_WITHIN, f"took {elapsed:.2f} s to stop"
 
@@ -82,35 +53,8 @@ LOOPS = {
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child needs POSIX signals")
 @pytest.mark.parametrize("call", LOOPS.values(), ids=list(LOOPS))
 def test_ctrl_c_stops_the_nonlinear_loops_within_half_a_second(tmp_path: Path, call: str) -> None:
-    script = textwrap.dedent(
-        f"""
-        import signal
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-        import bogie_rs as br
-        p = br.BogieParams().replace(flange_stiffness=1.46e7)
-        print("started", flush=True)
-        try:
-            {call}
-        except KeyboardInterrupt:
-            print("interrupted", flush=True)
-        else:
-            print("finished", flush=True)
-        """
-    )
-    with subprocess.Popen(
-        [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, cwd=tmp_path
-    ) as proc:
-        try:
-            assert proc.stdout is not None
-            assert proc.stdout.readline().strip() == "started"
-            time.sleep(1.0)  # inside the loop: it lasts several seconds
-            sent = time.monotonic()
-            proc.send_signal(signal.SIGINT)
-            line = proc.stdout.readline().strip()
-            elapsed = time.monotonic() - sent
-            proc.wait(timeout=60)
-        finally:
-            proc.kill()
+    setup = "p = br.BogieParams().replace(flange_stiffness=1.46e7)"
+    line, elapsed = interrupt(call, tmp_path, setup=setup)
     assert line == "interrupted"
     assert elapsed < STOP_WITHIN, f"took {elapsed:.2f} s to stop"
 

@@ -10,15 +10,12 @@ bogie with Kalker's contact and SHE's law.
 from __future__ import annotations
 
 import json
-import signal
-import subprocess
 import sys
-import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from signals import interrupt
 
 import bogie_rs as br
 
@@ -183,37 +180,12 @@ def test_plot(nl_map: br.NonlinearStabilityMap) -> None:
 
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child needs POSIX signals")
 def test_ctrl_c_stops_the_map_while_its_workers_compute(tmp_path: Path) -> None:
-    script = textwrap.dedent(
-        """
-        import signal
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-        import numpy as np
-        import bogie_rs as br
-        print("started", flush=True)
-        try:
-            br.stability_map(br.BogieParams(), "k_y", np.geomspace(1e5, 5e5, 20), "friction",
-                             np.linspace(0.15, 0.4, 20), kind="nonlinear", contact="kalker",
-                             creep_law="she", threads=2)
-        except KeyboardInterrupt:
-            print("interrupted", flush=True)
-        else:
-            print("finished", flush=True)
-        """
-    )
-    with subprocess.Popen(
-        [sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, cwd=tmp_path
-    ) as proc:
-        try:
-            assert proc.stdout is not None
-            assert proc.stdout.readline().strip() == "started"
-            time.sleep(2.0)  # inside the map: it lasts a minute
-            sent = time.monotonic()
-            proc.send_signal(signal.SIGINT)
-            line = proc.stdout.readline().strip()
-            elapsed = time.monotonic() - sent
-            proc.wait(timeout=30)
-        finally:
-            proc.kill()
+    call = """
+    br.stability_map(br.BogieParams(), "k_y", np.geomspace(1e5, 5e5, 20), "friction",
+                     np.linspace(0.15, 0.4, 20), kind="nonlinear", contact="kalker",
+                     creep_law="she", threads=2)
+    """
+    line, elapsed = interrupt(call, tmp_path, setup="import numpy as np", after=2.0)
     assert line == "interrupted"
     assert elapsed < 1.0, f"took {elapsed:.2f} s to stop"
 

@@ -232,3 +232,58 @@ def test_a_supercritical_bogie_has_the_linear_sensitivities():
     assert s.at == "hopf" and abs(s.speed - s.linear_speed) <= 1e-8 * s.linear_speed
     linear = br.sensitivities(FLANGED, v_max=62.0, **MODEL)
     assert dict(s.d_speed) == dict(linear)
+
+
+S_SHAPED = br.BogieParams().replace(flange_stiffness=1.46e7, k_y=1e5, c_y=0.0)
+"""Soft lateral springs and no lateral axlebox damping: subcritical at the Hopf point, and an
+S-shaped branch on the flange (docs/nonlinear.md)."""
+
+
+def test_an_s_shaped_branch_is_followed_through_both_folds():
+    d = br.bifurcation_diagram(S_SHAPED)
+    folds = [s for s in d.special_points if s.kind == "fold"]
+    assert len(folds) == 3
+    low, upper, lower = folds  # the subcritical fold, then the S: up to 65.27, back to 64.60
+    assert low.speed < d.linear_speed < lower.speed < upper.speed < lower.speed + 1.0
+    assert low.row < upper.row < lower.row
+    # The middle sheet is there, unstable, between the two folds of the S: the branch was
+    # not left for another sheet.
+    middle = range(upper.row + 1, lower.row)
+    assert len(middle) >= 5 and not np.any(d.stable[list(middle)])
+    assert np.all(d.stable[upper.row - 3 : upper.row]) and np.all(
+        d.stable[lower.row + 1 : lower.row + 4]
+    )
+    assert np.all(np.diff(d.amplitude[upper.row - 3 : lower.row + 4, 0]) > 0.0)
+    # Between the folds two stable cycles coexist: each persists in a time response from
+    # its own orbit, with its own amplitude.
+    v = 0.5 * (upper.speed + lower.speed)
+    small = d.orbit(max(i for i in range(upper.row) if d.speed[i] < v and d.stable[i]))
+    large = d.orbit(min(i for i in range(lower.row + 1, len(d)) if d.speed[i] > v and d.stable[i]))
+    peaks = []
+    for o in (small, large):
+        sim = br.simulate(S_SHAPED, v, 20.0, 1e-3, x0=o.state0, **MODEL)
+        peaks.append(float(np.max(np.abs(sim["y_f"][sim.t > 18.0]))))
+    assert peaks[1] - peaks[0] > 0.3e-3, peaks  # m: two different cycles
+
+
+def test_a_branch_through_a_simulated_orbit_is_the_hopf_branch():
+    d = br.bifurcation_diagram(FLANGED, (55.0, 80.0), start_speeds=[75.0])
+    assert d.branches == 2 and d.hopf_types == ("supercritical", "")
+    hopf = d.branch == 0
+    seeded = d.branch == 1
+    # Followed down and up from 75 m/s: the same cycles as the branch from the Hopf point
+    # (to the error of interpolating between the two branches' points), down to the
+    # straight running: its smallest cycle lies on the Hopf branch too.
+    for v in (62.0, 70.5, 78.0):
+        a = np.interp(v, d.speed[hopf][3:], d.amplitude[hopf][3:, 1])
+        order = np.argsort(d.speed[seeded])
+        b = np.interp(v, d.speed[seeded][order], d.amplitude[seeded][order, 1])
+        assert abs(a - b) <= 2e-3 * a, (v, a, b)
+    low = int(np.argmin(d.speed[seeded]))
+    a_low, v_low = d.amplitude[seeded][low, 0], d.speed[seeded][low]
+    assert a_low < 2e-4  # m: followed down to the Hopf point's small cycles
+    small = d.amplitude[hopf][:, 0] < 2e-3
+    v_hopf = np.interp(a_low, d.amplitude[hopf][small, 0], d.speed[hopf][small])
+    assert abs(v_low - v_hopf) <= 1e-6 * v_hopf
+    with pytest.raises(ValueError, match=r"start_speeds\[0\] = 50\.0 is invalid"):
+        br.bifurcation_diagram(FLANGED, (55.0, 80.0), start_speeds=[50.0])

@@ -312,6 +312,10 @@ by bisection in tests/test_sensitivity.py (_double_crossing_mass)."""
 BIG_K_SET = P.replace(k_y=100 * P.k_y)  # det K < 0: divergent at every speed
 LOAD = "bogie_rs.BogieParams.load"
 SIMN = "bogie_rs.simulate"
+PO = "bogie_rs.periodic_orbit"
+BD = "bogie_rs.bifurcation_diagram"
+NL = "bogie_rs.nonlinear_critical_speed"
+FLANGED = br.BogieParams(flange_stiffness=1.46e7)
 KC = "bogie_rs.kalker_coefficients"
 FF = "bogie_rs.flange_force"
 OVERFLOW = r"non-finite value in {}: the parameters overflow double precision"
@@ -582,6 +586,28 @@ REFUSED: list[Any] = [
         ValueError, r"V has 100 speeds, but the grid .* has n = 101 points"),
     row(SIMN, "speed array with a speed <= 0", br.simulate, (P, [10.0] * 100 + [0.0], 1.0, 0.01),
         None, ValueError, r"V\[100\] = 0\.0 is invalid: speeds must be finite and > 0 \(m/s\)"),
+    # -- nonlinear hunting -----------------------------------------------------------------
+    row(PO, "linear forces without a flange", br.periodic_orbit, (P, 70.0),
+        {"creep_law": "linear"}, ValueError,
+        r"creep_law = 'linear' with flange_stiffness = 0 has no bounded hunting"),
+    row(PO, "guess of the wrong shape", br.periodic_orbit, (FLANGED, 65.0, [1e-3] * 7, 0.17),
+        None, ValueError, r"guess has shape \(7,\): it must be 8 values"),
+    row(PO, "period <= 0", br.periodic_orbit, (FLANGED, 65.0, [1e-3] * 8, -1.0), None,
+        ValueError, r"period = -1\.0 is invalid: it must be finite and > 0 \(s\)"),
+    row(PO, "steps not a multiple of segments", br.periodic_orbit, (FLANGED, 65.0),
+        {"steps": 250, "segments": 4}, ValueError,
+        r"steps = 250 is invalid: it must be a multiple of segments = 4"),
+    row(PO, "no hunting at the speed", br.periodic_orbit, (FLANGED, 40.0), None, ValueError,
+        r"no hunting motion at V = 40\.0 m/s"),
+    row(BD, "empty speed range", br.bifurcation_diagram, (FLANGED, (60.0, 50.0)), None,
+        ValueError, r"v_range = \(60\.0, 50\.0\) is invalid: it must be an interval"),
+    row(BD, "speed range from 0", br.bifurcation_diagram, (FLANGED, (0.0, 50.0)), None,
+        ValueError, r"v_range\[0\] = 0\.0 is invalid: it must be finite and > 0 \(m/s\)"),
+    row(BD, "linear forces without a flange", br.bifurcation_diagram, (P, (40.0, 80.0)),
+        {"creep_law": "linear"}, ValueError, r"has no bounded hunting"),
+    row(NL, "unknown method", br.nonlinear_critical_speed, (FLANGED,), {"method": "guess"},
+        ValueError, r"method = 'guess' is invalid: it must be one of 'continuation', "
+        r"'ramp', 'sweep'"),
     row(SIMN, "flange_width < 0", br.simulate, (P, 10.0, 1.0, 0.01), {"flange_width": -1e-3},
         ValueError, r"flange_width = -0\.001 is invalid: it must be finite and >= 0 \(m"),
     row(SIMN, "analytic with a creep law", br.simulate, (P, 10.0, 1.0, 0.01),

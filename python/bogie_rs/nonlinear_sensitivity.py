@@ -82,7 +82,7 @@ ds_min, ds_max, max_points, max_lateral
     lo, hi = speed_range(p, v_range, spec, law)
     opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
     more = continuation_options(start_amplitude, ds, ds_min, ds_max, max_points, max_lateral)
-    out = _core.nonlinear_sensitivities(p.to_array(), spec, width, lo, hi, *opts, *more)
+    out = _core.nonlinear_sensitivities(p.to_array(), spec, width, lo, hi, (opts, *more))
     diagram = BifurcationDiagram.from_core(
         out["diagram"],
         params=p,

@@ -22,6 +22,7 @@ creep law and the exact dead band of the flange (``flange_width=0``; the flange 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -196,7 +197,7 @@ def periodic_orbit(
         estimate = _checks.positive("period", period, "s")
     assert estimate is not None  # measured above when not given
     d = _core.periodic_orbit(
-        p.to_array(), spec, width, v, np.ascontiguousarray(state), float(estimate), *opts
+        p.to_array(), spec, width, v, np.ascontiguousarray(state), float(estimate), opts
     )
     return PeriodicOrbit.from_core(
         d,
@@ -230,10 +231,12 @@ def bifurcation_diagram(
     ds_max: float = 2.0,
     max_points: int = 400,
     max_lateral: float = 0.05,
+    start_speeds: Sequence[float] = (),
 ) -> BifurcationDiagram:
     """The bifurcation diagram of hunting over a speed range: the branch of periodic
     orbits from each Hopf point of the linearised model, by pseudo-arclength continuation
-    in the speed.
+    in the speed (and through the stable orbit a simulation settles on at each of
+    ``start_speeds``).
 
     Each branch starts from three small orbits at its Hopf point (amplitudes
     ``start_amplitude`` x 1, 2, 4; their speeds extrapolate to the Hopf point and decide
@@ -263,6 +266,11 @@ def bifurcation_diagram(
         Cap on the points of a branch.
     max_lateral : float
         A branch ends where a wheelset's peak lateral displacement passes this, m.
+    start_speeds : sequence of float
+        Speeds (m/s) at which a 10 s simulation from ``y_f = flange_clearance`` finds a
+        stable hunting motion; the branch through it is followed down and up in speed
+        besides the branches from the Hopf points (a branch not connected to one, or a
+        check of one; its Hopf type is ``""``).
 
     Returns
     -------
@@ -278,14 +286,32 @@ def bifurcation_diagram(
     p, spec, law, width = model_args(params, contact, hertz, creepage, creep_law, flange_width)
     lo, hi = speed_range(p, v_range, spec, law)
     opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
+    seeds = []
+    for i, v in enumerate(start_speeds):
+        speed = _checks.positive(f"start_speeds[{i}]", v, "m/s")
+        if not lo <= speed <= hi:
+            raise ValueError(
+                f"start_speeds[{i}] = {speed!r} is invalid: it must lie in v_range = "
+                f"({lo!r}, {hi!r}) m/s"
+            )
+        x0 = np.zeros(8)
+        x0[0] = p.flange_clearance if p.flange_clearance > 0.0 else 5e-3
+        found = _hunting_state(p, speed, x0, _SETTLE_TIME, spec, law, width)
+        if found is None:
+            raise ValueError(
+                f"start_speeds[{i}] = {speed!r} is invalid: a {_SETTLE_TIME:g} s simulation "
+                f"from y_f = {x0[0]!r} m does not hunt there"
+            )
+        state, period = found
+        seeds.append((speed, [float(v) for v in state], period))
     d = _core.bifurcation_diagram(
         p.to_array(),
         spec,
         width,
         lo,
         hi,
-        *opts,
-        *continuation_options(start_amplitude, ds, ds_min, ds_max, max_points, max_lateral),
+        (opts, *continuation_options(start_amplitude, ds, ds_min, ds_max, max_points, max_lateral)),
+        seeds,
     )
     return BifurcationDiagram.from_core(
         d,

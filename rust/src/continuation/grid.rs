@@ -160,9 +160,10 @@ pub fn map_point(
     }) else {
         return Ok(failed(v_cr));
     };
+    // The map's diagrams have no seeds: every branch starts at a Hopf point.
     let kind = match branch.hopf_type {
-        HopfType::Subcritical => PointKind::Subcritical,
-        HopfType::Supercritical => PointKind::Supercritical,
+        Some(HopfType::Subcritical) => PointKind::Subcritical,
+        Some(HopfType::Supercritical) | None => PointKind::Supercritical,
     };
     let (nonlinear_speed, amplitude) = diagram
         .nonlinear_critical_speed()

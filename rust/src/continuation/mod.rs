@@ -19,8 +19,8 @@
 //! reason.
 //!
 //! A branch ends when the speed leaves the range, when the orbit's lateral displacement
-//! passes `max_lateral`, when its amplitude returns below the start amplitude (the branch
-//! joins the straight running again) or after `max_points` points.
+//! passes `max_lateral`, when its amplitude returns below the start amplitude or through
+//! zero (the branch joins the straight running again) or after `max_points` points.
 
 pub mod fold;
 pub mod grid;
@@ -31,6 +31,7 @@ use crate::contact::creep_law::CreepLaw;
 use crate::contact::law::{state_matrices_for, ContactLaw};
 use crate::error::{BogieError, Result};
 use crate::hopf::stability_analysis;
+use crate::integrate::State;
 use crate::nonlinear::NonlinearModel;
 use crate::orbit::{Closing, Orbit, OrbitOptions, Shooting};
 pub use special::{SpecialKind, SpecialPoint};
@@ -145,12 +146,13 @@ pub struct DiagramPoint {
 /// A branch's start and end.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchInfo {
-    /// The Hopf point's speed from the linearised model, m/s.
+    /// The Hopf point's speed from the linearised model, m/s (NaN for a branch from a
+    /// seed).
     pub linear_speed: f64,
-    /// The speed extrapolated from the small orbits, m/s.
+    /// The speed extrapolated from the small orbits, m/s (NaN for a branch from a seed).
     pub hopf_speed: f64,
-    /// The direction at the Hopf point.
-    pub hopf_type: HopfType,
+    /// The direction at the Hopf point (None for a branch from a seed).
+    pub hopf_type: Option<HopfType>,
     /// Why the branch ended.
     pub end: String,
 }
@@ -373,6 +375,14 @@ fn follow(
             // start states).
             shooting = shooting.with_mesh(shooting.adapted_mesh(&orbit)?);
         }
+        // Through zero amplitude the section y_f' = 0 finds the same cycles half a period
+        // on (y_f(0) < 0): the branch has passed through the straight running.
+        if orbit.state0()[0] * orbits[orbits.len() - 1].state0()[0] < 0.0 {
+            return Ok((
+                orbits,
+                "the branch returns to the straight running".to_string(),
+            ));
+        }
         let (speed, lateral, amplitude) = (orbit.speed, orbit.lateral_peak(), orbit.peaks[0]);
         if speed < v_range.0 || speed > v_range.1 {
             return Ok((orbits, format!("the speed {speed:.6} m/s leaves the range")));
@@ -394,12 +404,156 @@ fn follow(
     Ok((orbits, format!("max_points = {} reached", opts.max_points)))
 }
 
+/// Where a branch starts: its Hopf point (NaN and no type for a branch from a seed).
+struct BranchStart {
+    linear_speed: f64,
+    hopf_speed: f64,
+    hopf_type: Option<HopfType>,
+}
+
+/// A state on (or near) a hunting motion at a speed, from which a branch is followed both
+/// ways (e.g. the end of a simulation at a high speed, where the bogie hunts on its
+/// stable cycle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Seed {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// A state on the orbit's section `y_f' = 0` (or near the orbit: it is solved first).
+    pub state: State,
+    /// The period about, s.
+    pub period: f64,
+}
+
+/// The branch through the orbit of `seed`: solved at its speed (on a mesh adapted to it),
+/// then followed down in speed and up, joined in the order of increasing speed at the
+/// seed.
+fn branch_from_seed(
+    shooting: &Shooting<'_>,
+    seed: &Seed,
+    v_range: (f64, f64),
+    opts: &ContinuationOptions,
+    check: &dyn Fn() -> Result<()>,
+) -> Result<(Vec<Orbit>, String)> {
+    let at = Closing::Speed(seed.speed);
+    let first = shooting.solve(
+        &shooting.unknowns_from(&seed.state, seed.period, seed.speed)?,
+        &at,
+        None,
+        check,
+    )?;
+    let sh = shooting.with_mesh(shooting.adapted_mesh(&first)?);
+    let here = sh.solve(&first.unknowns(), &at, Some(&first.jacobian), check)?;
+    // A second orbit a little below gives the branch's direction.
+    let below = Closing::Speed(seed.speed * (1.0 - SEED_STEP));
+    let next = sh.solve(&here.unknowns(), &below, Some(&here.jacobian), check)?;
+    let (down, end_down) = follow(&sh, vec![here.clone(), next.clone()], v_range, opts, check)?;
+    let (up, end_up) = follow(&sh, vec![next, here], v_range, opts, check)?;
+    let mut orbits: Vec<Orbit> = down.into_iter().rev().collect();
+    orbits.extend(up.into_iter().skip(2));
+    Ok((orbits, format!("down: {end_down}; up: {end_up}")))
+}
+
+/// The relative speed step between a seed's orbit and the second one that gives the
+/// branch's direction.
+const SEED_STEP: f64 = 1e-3;
+
+/// Adds a followed branch to the diagram with its special points (folds located exactly).
+#[allow(clippy::too_many_arguments)]
+fn add_branch(
+    diagram: &mut Diagram,
+    model: &NonlinearModel,
+    shooting: &Shooting<'_>,
+    orbits: Vec<Orbit>,
+    start: BranchStart,
+    end: String,
+    opts: &ContinuationOptions,
+    check: &dyn Fn() -> Result<()>,
+) -> Result<()> {
+    let branch = diagram.branches.len();
+    let first_row = diagram.points.len();
+    let mut arc = vec![0.0];
+    let w = weights(opts.orbit.segments, orbits[0].period);
+    for k in 1..orbits.len() {
+        let d = difference(&orbits[k].unknowns(), &orbits[k - 1].unknowns());
+        arc.push(arc[k - 1] + norm(&d, &w));
+    }
+    if start.hopf_type.is_some() {
+        diagram.special.push(SpecialPoint {
+            kind: SpecialKind::Hopf,
+            speed: start.hopf_speed,
+            row: first_row,
+            amplitude: 0.0,
+            branch,
+        });
+    }
+    // Speeds that differ by less than this are the same to the solver's tolerance.
+    let resolution = FOLD_RESOLUTION * opts.orbit.tol * orbits[0].speed;
+    let mut folds = special::folds(&orbits, &arc, resolution, first_row, branch);
+    let fold_rows: Vec<usize> = folds.iter().map(|f| f.row).collect();
+    for f in &mut folds {
+        let k = f.row - first_row;
+        // The fold lies between the neighbours of its nearest point; a located fold far
+        // from the parabola's estimate (another fold, a failed bracket) is not used.
+        let spread = (orbits[k + 1].speed - orbits[k - 1].speed).abs()
+            + (orbits[k].speed - f.speed).abs()
+            + 1e-9 * f.speed;
+        let near = shooting.with_mesh(orbits[k].mesh.clone());
+        match fold::refine_fold(&near, &orbits[k - 1], &orbits[k + 1], check) {
+            Ok(orbit) if (orbit.speed - f.speed).abs() <= spread => {
+                f.speed = orbit.speed;
+                f.amplitude = orbit.peaks[0];
+                diagram.folds.push(FoldOrbit {
+                    branch,
+                    row: f.row,
+                    orbit,
+                });
+            }
+            Err(BogieError::Interrupted) => return Err(BogieError::Interrupted),
+            _ => {}
+        }
+    }
+    diagram.special.extend(folds);
+    diagram
+        .special
+        .extend(special::crossings(&orbits, &fold_rows, first_row, branch));
+    if model.params().flange_stiffness > 0.0 {
+        let threshold = model.params().flange_clearance - 0.5 * model.flange_width();
+        diagram.special.extend(special::flange_contacts(
+            &orbits, threshold, first_row, branch,
+        ));
+    }
+    diagram.branches.push(BranchInfo {
+        linear_speed: start.linear_speed,
+        hopf_speed: start.hopf_speed,
+        hopf_type: start.hopf_type,
+        end,
+    });
+    diagram.points.extend(
+        orbits
+            .into_iter()
+            .map(|orbit| DiagramPoint { orbit, branch }),
+    );
+    Ok(())
+}
+
 /// The bifurcation diagram of `model` over the speeds `v_range` (m/s): a branch from each
 /// Hopf point of the linearised model in the range.
 pub fn bifurcation_diagram(
     model: &NonlinearModel,
     v_range: (f64, f64),
     opts: &ContinuationOptions,
+    check: &dyn Fn() -> Result<()>,
+) -> Result<Diagram> {
+    bifurcation_diagram_with(model, v_range, opts, &[], check)
+}
+
+/// [`bifurcation_diagram`] with a branch through each of `seeds` besides those from the
+/// Hopf points.
+pub fn bifurcation_diagram_with(
+    model: &NonlinearModel,
+    v_range: (f64, f64),
+    opts: &ContinuationOptions,
+    seeds: &[Seed],
     check: &dyn Fn() -> Result<()>,
 ) -> Result<Diagram> {
     let (v_min, v_max) = v_range;
@@ -434,7 +588,6 @@ pub fn bifurcation_diagram(
         .copied()
         .collect();
     let shooting = Shooting::new(model, opts.orbit)?;
-    let threshold = model.params().flange_clearance - 0.5 * model.flange_width();
     let mut diagram = Diagram {
         points: Vec::new(),
         folds: Vec::new(),
@@ -445,69 +598,41 @@ pub fn bifurcation_diagram(
         v_range,
     };
     for hopf in &hopfs {
-        let branch = diagram.branches.len();
         let begin = start::start_at_hopf(&shooting, &sm, hopf, opts.start_amplitude, check)?;
         let (orbits, end) = follow(&shooting, begin.orbits.to_vec(), v_range, opts, check)?;
-        let first_row = diagram.points.len();
-        let mut arc = vec![0.0];
-        let w = weights(opts.orbit.segments, orbits[0].period);
-        for k in 1..orbits.len() {
-            let d = difference(&orbits[k].unknowns(), &orbits[k - 1].unknowns());
-            arc.push(arc[k - 1] + norm(&d, &w));
-        }
-        diagram.special.push(SpecialPoint {
-            kind: SpecialKind::Hopf,
-            speed: begin.speed,
-            row: first_row,
-            amplitude: 0.0,
-            branch,
-        });
-        // Speeds that differ by less than this are the same to the solver's tolerance.
-        let resolution = FOLD_RESOLUTION * opts.orbit.tol * hopf.speed;
-        let mut folds = special::folds(&orbits, &arc, resolution, first_row, branch);
-        let fold_rows: Vec<usize> = folds.iter().map(|f| f.row).collect();
-        for f in &mut folds {
-            let k = f.row - first_row;
-            // The fold lies between the neighbours of its nearest point; a located fold
-            // far from the parabola's estimate (another fold, a failed bracket) is not used.
-            let spread = (orbits[k + 1].speed - orbits[k - 1].speed).abs()
-                + (orbits[k].speed - f.speed).abs()
-                + 1e-9 * f.speed;
-            let near = shooting.with_mesh(orbits[k].mesh.clone());
-            match fold::refine_fold(&near, &orbits[k - 1], &orbits[k + 1], check) {
-                Ok(orbit) if (orbit.speed - f.speed).abs() <= spread => {
-                    f.speed = orbit.speed;
-                    f.amplitude = orbit.peaks[0];
-                    diagram.folds.push(FoldOrbit {
-                        branch,
-                        row: f.row,
-                        orbit,
-                    });
-                }
-                Err(BogieError::Interrupted) => return Err(BogieError::Interrupted),
-                _ => {}
-            }
-        }
-        diagram.special.extend(folds);
-        diagram
-            .special
-            .extend(special::crossings(&orbits, &fold_rows, first_row, branch));
-        if model.params().flange_stiffness > 0.0 {
-            diagram.special.extend(special::flange_contacts(
-                &orbits, threshold, first_row, branch,
-            ));
-        }
-        diagram.branches.push(BranchInfo {
+        let start = BranchStart {
             linear_speed: hopf.speed,
             hopf_speed: begin.speed,
-            hopf_type: begin.hopf_type,
+            hopf_type: Some(begin.hopf_type),
+        };
+        add_branch(
+            &mut diagram,
+            model,
+            &shooting,
+            orbits,
+            start,
             end,
-        });
-        diagram.points.extend(
-            orbits
-                .into_iter()
-                .map(|orbit| DiagramPoint { orbit, branch }),
-        );
+            opts,
+            check,
+        )?;
+    }
+    for seed in seeds {
+        let (orbits, end) = branch_from_seed(&shooting, seed, v_range, opts, check)?;
+        let start = BranchStart {
+            linear_speed: f64::NAN,
+            hopf_speed: f64::NAN,
+            hopf_type: None,
+        };
+        add_branch(
+            &mut diagram,
+            model,
+            &shooting,
+            orbits,
+            start,
+            end,
+            opts,
+            check,
+        )?;
     }
     diagram
         .special
@@ -558,7 +683,7 @@ mod tests {
             "{} against {v_cr}",
             hopf.speed
         );
-        assert_eq!(d.branches[0].hopf_type, HopfType::Supercritical);
+        assert_eq!(d.branches[0].hopf_type, Some(HopfType::Supercritical));
         for p in &d.points {
             let mu = p.orbit.multipliers.trivial;
             assert!((mu - 1.0).norm() <= 1e-6, "V = {}: {mu}", p.orbit.speed);
@@ -703,7 +828,7 @@ mod fold_tests {
         let model = NonlinearModel::new(p, law, 0.0).unwrap();
         let opts = ContinuationOptions::default();
         let d = bifurcation_diagram(&model, (40.0, 80.0), &opts, &|| Ok(())).unwrap();
-        assert_eq!(d.branches[0].hopf_type, HopfType::Subcritical);
+        assert_eq!(d.branches[0].hopf_type, Some(HopfType::Subcritical));
         let f = &d.folds[0];
         let nl = d.nonlinear_critical_speed().unwrap();
         assert_eq!(nl.speed, f.orbit.speed);

@@ -4,12 +4,12 @@ use numpy::ndarray::Array1;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use super::convert::{contact_law, params_from, ContactSpec};
+use super::convert::{
+    contact_law, continuation_options, params_from, ContactSpec, ContinuationSpec,
+};
 use super::errors;
 use crate::continuation::grid::{nonlinear_map as map_of, MapOptions, MapPoint};
-use crate::continuation::ContinuationOptions;
 use crate::error::{BogieError, Result};
-use crate::orbit::OrbitOptions;
 use crate::sweep::ParamGrid;
 
 /// The four result arrays: V_cr (m/s), V_nl (m/s), the kind code (0 supercritical, 1
@@ -28,8 +28,7 @@ type MapArrays<'py> = (
 #[pyfunction]
 #[pyo3(signature = (
     base, axis_indices, axis_values, start, stop, contact, flange_width, v_max, v_factors,
-    steps, max_steps, local_tol, segments, tol, max_iterations,
-    start_amplitude, ds, ds_min, ds_max, max_points, max_lateral, threads=None
+    options, threads=None
 ))]
 #[allow(clippy::too_many_arguments)]
 fn nonlinear_stability_map<'py>(
@@ -43,38 +42,12 @@ fn nonlinear_stability_map<'py>(
     flange_width: f64,
     v_max: f64,
     v_factors: (f64, f64),
-    steps: usize,
-    max_steps: usize,
-    local_tol: f64,
-    segments: usize,
-    tol: f64,
-    max_iterations: usize,
-    start_amplitude: f64,
-    ds: f64,
-    ds_min: f64,
-    ds_max: f64,
-    max_points: usize,
-    max_lateral: f64,
+    options: ContinuationSpec,
     threads: Option<usize>,
 ) -> PyResult<MapArrays<'py>> {
     let base = params_from(&base);
     let values: Vec<Vec<f64>> = axis_values.iter().map(|a| a.as_array().to_vec()).collect();
-    let continuation = ContinuationOptions {
-        orbit: OrbitOptions {
-            steps,
-            max_steps,
-            local_tol,
-            segments,
-            tol,
-            max_iterations,
-        },
-        start_amplitude,
-        ds,
-        ds_min,
-        ds_max,
-        max_points,
-        max_lateral,
-    };
+    let continuation = continuation_options(&options);
     let points = errors::run_interruptible(py, move |interrupt| -> Result<Vec<MapPoint>> {
         if axis_indices.len() != values.len() {
             return Err(BogieError::argument(

@@ -6,33 +6,19 @@ use numpy::{Complex64, IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{contact_law, params_from, ContactSpec};
+use super::convert::{
+    contact_law, continuation_options, orbit_options, params_from, ContactSpec, ContinuationSpec,
+    OrbitSpec,
+};
 use super::errors;
 use crate::continuation::fold::{fold_sensitivities, FoldKind};
-use crate::continuation::{bifurcation_diagram as diagram_of, ContinuationOptions, Diagram};
+use crate::continuation::{
+    bifurcation_diagram as diagram_of, bifurcation_diagram_with as diagram_with, Diagram, Seed,
+};
 use crate::error::{BogieError, Result};
 use crate::integrate::State;
 use crate::nonlinear::NonlinearModel;
-use crate::orbit::{periodic_orbit as orbit_of, Orbit, OrbitOptions};
-
-/// The orbit options from their Python values.
-fn orbit_options(
-    steps: usize,
-    max_steps: usize,
-    local_tol: f64,
-    segments: usize,
-    tol: f64,
-    max_iterations: usize,
-) -> OrbitOptions {
-    OrbitOptions {
-        steps,
-        max_steps,
-        local_tol,
-        segments,
-        tol,
-        max_iterations,
-    }
-}
+use crate::orbit::{periodic_orbit as orbit_of, Orbit};
 
 fn nontrivial(o: &Orbit) -> [Complex64; 7] {
     o.multipliers.others.map(|m| Complex64::new(m.re, m.im))
@@ -82,16 +68,11 @@ fn periodic_orbit<'py>(
     v: f64,
     guess: PyReadonlyArray1<'py, f64>,
     period: f64,
-    steps: usize,
-    max_steps: usize,
-    local_tol: f64,
-    segments: usize,
-    tol: f64,
-    max_iterations: usize,
+    options: OrbitSpec,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params);
     let guess: Vec<f64> = guess.as_array().iter().copied().collect();
-    let opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations);
+    let opts = orbit_options(&options);
     let orbit = errors::run_interruptible(py, move |interrupt| -> Result<Orbit> {
         let p = p?;
         if guess.len() != 8 {
@@ -157,7 +138,11 @@ fn diagram_dict<'py>(py: Python<'py>, d: &Diagram) -> PyResult<Bound<'py, PyDict
         Array1::from(d.hopf_speeds.clone()).into_pyarray(py),
     )?;
     out.set_item("linear_speed", d.linear_speed)?;
-    let types: Vec<&str> = d.branches.iter().map(|b| b.hopf_type.name()).collect();
+    let types: Vec<&str> = d
+        .branches
+        .iter()
+        .map(|b| b.hopf_type.map_or("", |t| t.name()))
+        .collect();
     out.set_item("hopf_type", types)?;
     let ends: Vec<String> = d.branches.iter().map(|b| b.end.clone()).collect();
     out.set_item("branch_end", ends)?;
@@ -176,7 +161,9 @@ fn diagram_dict<'py>(py: Python<'py>, d: &Diagram) -> PyResult<Bound<'py, PyDict
 /// (`speed, period, state0 (n, 8), amplitude (n, 4), multipliers (n, 7), trivial, stable,
 /// branch, steps`), `special` (kind, speed, row, amplitude, branch), `hopf_speeds`,
 /// `linear_speed`, `hopf_type` and `branch_end` (one per branch), `v_range` and
-/// `nonlinear_speed` ((speed, row, amplitude, frequency) or None).
+/// `nonlinear_speed` ((speed, row, amplitude, frequency) or None). `seeds`: (speed, state,
+/// period) of hunting motions from which a branch is followed both ways besides those
+/// from the Hopf points (hopf_type "").
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn bifurcation_diagram<'py>(
@@ -186,33 +173,32 @@ fn bifurcation_diagram<'py>(
     flange_width: f64,
     v_min: f64,
     v_max: f64,
-    steps: usize,
-    max_steps: usize,
-    local_tol: f64,
-    segments: usize,
-    tol: f64,
-    max_iterations: usize,
-    start_amplitude: f64,
-    ds: f64,
-    ds_min: f64,
-    ds_max: f64,
-    max_points: usize,
-    max_lateral: f64,
+    options: ContinuationSpec,
+    seeds: Vec<(f64, Vec<f64>, f64)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params);
-    let opts = ContinuationOptions {
-        orbit: orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations),
-        start_amplitude,
-        ds,
-        ds_min,
-        ds_max,
-        max_points,
-        max_lateral,
-    };
+    let opts = continuation_options(&options);
     let diagram = errors::run_interruptible(py, move |interrupt| -> Result<Diagram> {
         let p = p?;
         let model = NonlinearModel::new(&p, contact_law(&contact)?, flange_width)?;
-        diagram_of(&model, (v_min, v_max), &opts, &|| interrupt.check())
+        let mut starts = Vec::with_capacity(seeds.len());
+        for (speed, state, period) in seeds {
+            if state.len() != 8 {
+                return Err(BogieError::argument(
+                    "seeds",
+                    format!("a state of {} values", state.len()),
+                    "8 values a state",
+                ));
+            }
+            starts.push(Seed {
+                speed,
+                state: State::from_column_slice(&state),
+                period,
+            });
+        }
+        diagram_with(&model, (v_min, v_max), &opts, &starts, &|| {
+            interrupt.check()
+        })
     })?;
     diagram_dict(py, &diagram)
 }
@@ -224,7 +210,6 @@ fn bifurcation_diagram<'py>(
 /// SI unit, in the order of `param_table()`; NaN where not computed) and `diagram` (the
 /// dict of `bifurcation_diagram`).
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
 fn nonlinear_sensitivities<'py>(
     py: Python<'py>,
     params: PyReadonlyArray1<'py, f64>,
@@ -232,29 +217,10 @@ fn nonlinear_sensitivities<'py>(
     flange_width: f64,
     v_min: f64,
     v_max: f64,
-    steps: usize,
-    max_steps: usize,
-    local_tol: f64,
-    segments: usize,
-    tol: f64,
-    max_iterations: usize,
-    start_amplitude: f64,
-    ds: f64,
-    ds_min: f64,
-    ds_max: f64,
-    max_points: usize,
-    max_lateral: f64,
+    options: ContinuationSpec,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_from(&params);
-    let opts = ContinuationOptions {
-        orbit: orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations),
-        start_amplitude,
-        ds,
-        ds_min,
-        ds_max,
-        max_points,
-        max_lateral,
-    };
+    let opts = continuation_options(&options);
     let (diagram, at, speed, d_speed) = errors::run_interruptible(py, move |interrupt| {
         let p = p?;
         let model = NonlinearModel::new(&p, contact_law(&contact)?, flange_width)?;
