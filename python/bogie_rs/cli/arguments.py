@@ -314,6 +314,31 @@ def parse_state(text: str) -> list[float]:
         ) from None
 
 
+def plot_file(path: str | None) -> None:
+    """Refuse ``--plot PATH`` before the run: matplotlib missing, or a suffix it cannot
+    write; select a non-interactive backend for it."""
+    if path is None:
+        return
+    try:
+        import matplotlib
+    except ImportError:
+        raise ImportError(
+            f"--plot {path}: plotting needs matplotlib, the optional plot extra: "
+            "pip install 'bogie_rs[plot]'"
+        ) from None
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    suffix = Path(path).suffix.lstrip(".").lower()
+    formats = FigureCanvasBase.get_supported_filetypes()
+    if suffix not in formats:
+        raise ValueError(
+            f"--plot {path!r}: the suffix selects the image format; matplotlib writes "
+            f"{', '.join('.' + f for f in sorted(formats))}"
+        )
+    if matplotlib.get_backend().lower() not in ("agg", "svg", "pdf"):
+        matplotlib.use("Agg")
+
+
 def output_suffix(path: str | None, flag: str, suffixes: Sequence[str]) -> None:
     """Refuse before any work an output file whose suffix selects no writer.
 

@@ -7,12 +7,11 @@ from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path
 from typing import Any
 
 from .. import _checks
 from ..linear_stability import critical_speed
-from .arguments import law, load_params, name_option
+from .arguments import law, load_params, name_option, plot_file
 from .options import AddParser, add_json, add_law, add_source
 from .output import KMH_PER_MS, kmh, print_header, print_json
 
@@ -149,33 +148,14 @@ def _speed_range(args: argparse.Namespace, contact_law: Any, params: Any) -> tup
 
 
 def _check_plot(path: str | None, method: str) -> None:
-    """Refuse ``--plot`` before the run: another method than the continuation, matplotlib
-    missing, or a suffix it cannot write."""
-    if path is None:
-        return
-    if method != "continuation":
+    """Refuse ``--plot`` before the run: another method than the continuation, or a file
+    matplotlib cannot write (:func:`.arguments.plot_file`)."""
+    if path is not None and method != "continuation":
         raise ValueError(
             f"--plot {path}: the bifurcation diagram comes from --method continuation "
             f"(--method {method} follows no branch)"
         )
-    try:
-        import matplotlib
-    except ImportError:
-        raise ImportError(
-            f"--plot {path}: plotting needs matplotlib, the optional plot extra: "
-            "pip install 'bogie_rs[plot]'"
-        ) from None
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    suffix = Path(path).suffix.lstrip(".").lower()
-    formats = FigureCanvasBase.get_supported_filetypes()
-    if suffix not in formats:
-        raise ValueError(
-            f"--plot {path!r}: the suffix selects the image format; matplotlib writes "
-            f"{', '.join('.' + f for f in sorted(formats))}"
-        )
-    if matplotlib.get_backend().lower() not in ("agg", "svg", "pdf"):
-        matplotlib.use("Agg")
+    plot_file(path)
 
 
 def _speed_line(label: str, v: float) -> str:

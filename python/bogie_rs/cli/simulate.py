@@ -9,7 +9,6 @@ import math
 import sys
 import warnings
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -17,7 +16,7 @@ import numpy as np
 from ..errors import FlangeClearanceWarning, NonFiniteError
 from ..model import STATE_NAMES, STATE_UNITS, eigenvalues
 from ..simulate import DEFAULT_X0, METHOD_ALIASES, METHODS, Simulation, simulate
-from .arguments import law, load_params, name_option, output_suffix, parse_state
+from .arguments import law, load_params, name_option, output_suffix, parse_state, plot_file
 from .options import AddParser, add_json, add_law, add_source
 from .output import kmh_given, print_header, print_json
 
@@ -300,30 +299,6 @@ def simulation_json(
     }
 
 
-def _check_plot(path: str | None) -> None:
-    """Refuse ``--plot`` before the run: matplotlib missing, or a suffix it cannot write."""
-    if path is None:
-        return
-    try:
-        import matplotlib
-    except ImportError:
-        raise ImportError(
-            f"--plot {path}: plotting needs matplotlib, the optional plot extra: "
-            "pip install 'bogie_rs[plot]'"
-        ) from None
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    suffix = Path(path).suffix.lstrip(".").lower()
-    formats = FigureCanvasBase.get_supported_filetypes()
-    if suffix not in formats:
-        raise ValueError(
-            f"--plot {path!r}: the suffix selects the image format; matplotlib writes "
-            f"{', '.join('.' + f for f in sorted(formats))}"
-        )
-    if matplotlib.get_backend().lower() not in ("agg", "svg", "pdf"):
-        matplotlib.use("Agg")
-
-
 def _run_simulation(args: argparse.Namespace) -> tuple[Simulation, list[str]]:
     """Check the options of ``simulate`` and run it (errors name the options): the
     response and the text of its warnings."""
@@ -350,7 +325,7 @@ def _run_simulation(args: argparse.Namespace) -> tuple[Simulation, list[str]]:
             x0[0] = args.offset
             options["x0"] = "--offset"
     output_suffix(args.out, "--out", (".csv", ".npz"))
-    _check_plot(args.plot)
+    plot_file(args.plot)
     extra: dict[str, Any] = {}
     for key, value in (("rtol", args.rtol), ("atol", args.atol), ("max_steps", args.max_steps)):
         if value is not None:
