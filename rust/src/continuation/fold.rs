@@ -323,7 +323,25 @@ pub fn fold_sensitivities(
     let jac = derivatives.as_ref().unwrap_or(&orbit.jacobian);
     let n = jac.nrows();
     let base = model.params().to_array();
-    let g_p = parameter_derivatives(&base, &|v| ends_on(model, v, orbit, None, graze), check)?;
+    // At a graze: the peak of the grazing wheelset (segment, the mesh prefix that ends
+    // there, the sign of y there).
+    let peak = match graze {
+        Some(w) => Some(peak_of(model, orbit, w)?),
+        None => None,
+    };
+    // The derivatives of the segments' end states, and at a graze of y at the peak after
+    // them, from the same perturbed runs (so that both take the same side of the graze).
+    let g_p = parameter_derivatives(
+        &base,
+        &|v| {
+            let (mut ends, reached) = ends_on(model, v, orbit, None, graze)?;
+            if let (Some((j, prefix, _)), Some(w)) = (&peak, graze) {
+                ends.push(ends_on(model, v, orbit, Some((*j, prefix)), graze)?.0[w]);
+            }
+            Ok((ends, reached))
+        },
+        check,
+    )?;
     let mut out = [f64::NAN; N_PARAMS];
     match kind {
         FoldKind::Smooth => {
@@ -361,9 +379,10 @@ pub fn fold_sensitivities(
             }
         }
         FoldKind::Grazing(wheelset) => {
-            let (j, prefix, sign) = peak_of(model, orbit, wheelset)?;
+            let (j, prefix, sign) = peak.as_ref().expect("the peak of a graze");
+            let (j, sign) = (*j, *sign);
             let flow = Flow::new(model, orbit.speed);
-            let (_, z) = flow.run_with_tangents(&orbit.starts[j], orbit.period, &prefix)?;
+            let (_, z) = flow.run_with_tangents(&orbit.starts[j], orbit.period, prefix)?;
             // The bordered system: continuity, phase, graze.
             let mut a = DMatrix::zeros(n + 2, n + 2);
             a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
@@ -374,22 +393,12 @@ pub fn fold_sensitivities(
             a[(n + 1, n)] = sign * z[(wheelset, 8)];
             a[(n + 1, n + 1)] = sign * z[(wheelset, 9)];
             let lu = a.lu();
-            let h_p = parameter_derivatives(
-                &base,
-                &|v| {
-                    let (state, _) = ends_on(model, v, orbit, Some((j, &prefix)), graze)?;
-                    // Reached or not over the whole orbit decides the side, as for G.
-                    let (_, reached) = ends_on(model, v, orbit, None, graze)?;
-                    Ok((vec![state[wheelset]], reached))
-                },
-                check,
-            )?;
             let clearance = crate::params::PARAMS
                 .iter()
                 .position(|s| s.name == "flange_clearance")
                 .expect("the flange clearance parameter");
             for (index, slot) in out.iter_mut().enumerate() {
-                let (Some(gp), Some(hp)) = (&g_p[index], &h_p[index]) else {
+                let Some(gp) = &g_p[index] else {
                     continue;
                 };
                 let mut rhs = DVector::zeros(n + 2);
@@ -398,7 +407,7 @@ pub fn fold_sensitivities(
                 }
                 // h = sign y_w(t*) - clearance.
                 let explicit = if index == clearance { -1.0 } else { 0.0 };
-                rhs[n + 1] = -(sign * hp[0] + explicit);
+                rhs[n + 1] = -(sign * gp[n] + explicit);
                 if let Some(du) = lu.solve(&rhs) {
                     *slot = du[n + 1];
                 }
