@@ -56,6 +56,14 @@ _SETTLE_DT = 1e-3  # s
 _HUNTING_FLOOR = 1e-4  # m: a peak |y_f| below this over the last seconds is no hunting
 
 
+def _settle_start(p: BogieParams) -> np.ndarray:
+    """Where a simulation that looks for the hunting attractor starts: the front wheelset
+    displaced by the flange clearance (5 mm without one), everything else at rest."""
+    x0 = np.zeros(8)
+    x0[0] = p.flange_clearance if p.flange_clearance > 0.0 else 5e-3
+    return x0
+
+
 def _hunting_state(
     p: BogieParams,
     V: float,
@@ -165,8 +173,7 @@ def periodic_orbit(
     v = _checks.positive("V", V, "m/s")
     opts = orbit_options(steps, max_steps, local_tol, segments, tol, max_iterations)
     if guess is None:
-        x0 = np.zeros(8)
-        x0[0] = p.flange_clearance if p.flange_clearance > 0.0 else 5e-3
+        x0 = _settle_start(p)
         found = _hunting_state(p, v, x0, _SETTLE_TIME, spec, law, width)
         if found is None:
             raise ValueError(
@@ -294,8 +301,7 @@ def bifurcation_diagram(
                 f"start_speeds[{i}] = {speed!r} is invalid: it must lie in v_range = "
                 f"({lo!r}, {hi!r}) m/s"
             )
-        x0 = np.zeros(8)
-        x0[0] = p.flange_clearance if p.flange_clearance > 0.0 else 5e-3
+        x0 = _settle_start(p)
         found = _hunting_state(p, speed, x0, _SETTLE_TIME, spec, law, width)
         if found is None:
             raise ValueError(
