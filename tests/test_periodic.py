@@ -59,6 +59,39 @@ def test_orbits_close_under_the_numpy_reference(diagram):
         assert gap <= 1e-6, f"row {i}, V = {v} m/s: x(T) - x0 is {gap:.2e} of the orbit"
 
 
+def test_each_flange_contact_is_an_orbit_that_grazes_the_flange(diagram):
+    # The point of a contact is located on the branch: its orbit, integrated by the NumPy
+    # reference with SciPy's dense output, reaches the clearance with one wheelset.
+    model = ref.HuntingModel(contact="kalker", creep_law="she", flange_width=0.0)
+    clearance = FLANGED.flange_clearance
+    contacts = [s for s in diagram.special_points if s.kind == "flange_contact"]
+    assert len(contacts) == 2
+    for s in contacts:
+        (rows,) = np.nonzero(np.abs(diagram.speed - s.speed) <= 1e-9 * s.speed)
+        assert len(rows) == 1, f"no point at the contact at {s.speed} m/s"
+        i = int(rows[0])
+        v, period, x0 = diagram.speed[i], diagram.period[i], diagram.state0[i]
+        run = solve_ivp(
+            lambda _t, x, v=v: ref.rhs(FLANGED, v, x, model),
+            (0.0, period),
+            x0,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-14 * float(np.max(np.abs(x0))),
+            dense_output=True,
+        )
+        t = np.linspace(0.0, period, 20001)
+        y = np.abs(run.sol(t)[:2])
+        # A 20001-point grid finds the peak to (pi / 20000)^2 / 2 = 1.2e-8 of it.
+        peaks = y.max(axis=1)
+        assert np.min(np.abs(peaks - clearance)) <= 1e-7 * clearance, (s.speed, peaks)
+        # Just below its speed (the branch rises in speed here) the cycles are clear of it.
+        below = np.nonzero(diagram.speed < s.speed - 1e-6)[0]
+        j = int(below[np.argmax(diagram.speed[below])])
+        w = int(np.argmin(np.abs(peaks - clearance)))
+        assert diagram.amplitude[j, w] < clearance
+
+
 def test_the_branch_leaves_the_hopf_point_at_the_linear_critical_speed(diagram):
     v_cr = br.critical_speed(FLANGED, **MODEL)
     (hopf,) = [s for s in diagram.special_points if s.kind == "hopf"]

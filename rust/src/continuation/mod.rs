@@ -2,7 +2,9 @@
 //! the speed, from each Hopf point of the linearised model.
 //!
 //! A branch starts from three small orbits at the Hopf point ([`start`]) and is followed
-//! by secant predictor and pseudo-arclength corrector on the shooting equations of
+//! by tangent predictor (the null vector of the last orbit's derivatives and its phase
+//! condition, oriented along the secant of the last two points) and pseudo-arclength
+//! corrector on the shooting equations of
 //! [`crate::orbit`] in the unknowns `u = [X_0, ..., X_{m-1}, T, V]`, in the weighted norm
 //! `|u|_w` with the weights of [`weights`] (1 per mm of displacement, per
 //! `omega mm/s` of velocity, per 2 % of the period, per m/s of speed). The corrector runs
@@ -18,14 +20,23 @@
 //! continuation with [`BogieError::NoConvergence`] naming the step, the speed and the
 //! reason.
 //!
+//! Two events cap the step. Where a wheelset's peak approaches the flange's dead band,
+//! the step aims just past the graze (the branch's corner, [`graze`]), and the orbit at
+//! the graze is located and added between the points on either side of it. Where the
+//! amplitude falls towards zero (the branch returning to a Hopf point), a step goes at
+//! most 90 % of the way, so that the branch ends next to the straight running.
+//!
 //! A branch ends when the speed leaves the range, when the orbit's lateral displacement
 //! passes `max_lateral`, when its amplitude returns below the start amplitude or through
 //! zero (the branch joins the straight running again) or after `max_points` points.
 
 pub mod fold;
+pub mod graze;
 pub mod grid;
 pub mod special;
 pub mod start;
+
+use nalgebra::{DMatrix, DVector};
 
 use crate::contact::creep_law::CreepLaw;
 use crate::contact::law::{state_matrices_for, ContactLaw};
@@ -40,7 +51,7 @@ pub use start::HopfType;
 /// The step (weighted norm) below which a sharp turn of the secant is taken as a corner of
 /// the branch: where an orbit starts to graze the exact dead band of the flange the branch
 /// has a corner (its derivative jumps), which no step is small enough to round off.
-const CORNER_STEP: f64 = 1e-3;
+pub(crate) const CORNER_STEP: f64 = 1e-3;
 
 /// The correction (distance of the corrected point from the predicted one) aimed at, as a
 /// fraction of the step.
@@ -271,6 +282,30 @@ fn difference(a: &[f64], b: &[f64]) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x - y).collect()
 }
 
+/// The unit tangent (weighted norm `w`) of the branch at an orbit whose continuity
+/// residuals have the derivatives `jac` (8 m x (8 m + 2)): the null vector of `jac` and
+/// the phase condition, oriented along `along`. `None` where that system is singular.
+fn tangent(jac: &DMatrix<f64>, along: &[f64], w: &[f64]) -> Option<Vec<f64>> {
+    let n = jac.nrows();
+    if jac.ncols() != n + 2 || along.len() != n + 2 {
+        return None;
+    }
+    let mut a = DMatrix::zeros(n + 2, n + 2);
+    a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
+    a[(n, 4)] = 1.0; // the phase condition X_0[4] = 0
+    for i in 0..n + 2 {
+        a[(n + 1, i)] = w[i] * w[i] * along[i];
+    }
+    let mut rhs = DVector::zeros(n + 2);
+    rhs[n + 1] = 1.0;
+    let t: Vec<f64> = a.lu().solve(&rhs)?.iter().copied().collect();
+    let length = norm(&t, w);
+    (length.is_finite() && length > 0.0).then(|| t.iter().map(|x| x / length).collect())
+}
+
+/// The fraction of the distance to zero amplitude that a step towards it may go.
+const ZERO_APPROACH: f64 = 0.9;
+
 /// Whether the model bounds the amplitude of hunting: a saturating creep law or a flange.
 pub fn bounds_hunting(model: &NonlinearModel) -> bool {
     model.params().flange_stiffness > 0.0 || model.law().creep_law != CreepLaw::Linear
@@ -291,11 +326,23 @@ fn follow(
     let mut ds = opts.ds;
     while orbits.len() < opts.max_points {
         check()?;
-        let cur = orbits[orbits.len() - 1].unknowns();
-        let prev = orbits[orbits.len() - 2].unknowns();
+        let last = &orbits[orbits.len() - 1];
+        let before = &orbits[orbits.len() - 2];
+        let cur = last.unknowns();
+        let prev = before.unknowns();
         let secant = difference(&cur, &prev);
         let length = norm(&secant, &w);
-        let direction: Vec<f64> = secant.iter().map(|x| x / length).collect();
+        let direction = tangent(&last.jacobian, &secant, &w)
+            .unwrap_or_else(|| secant.iter().map(|x| x / length).collect());
+        if let Some(cap) = graze::step_to_graze(shooting.model(), before, last, length) {
+            ds = ds.min(cap.max(opts.ds_min));
+        }
+        // Towards the straight running (the amplitude X_0[0] falling to 0, where the branch
+        // ends at a Hopf point): a step goes at most ZERO_APPROACH of the way, so that the
+        // branch's last points approach the Hopf point instead of one step jumping through it.
+        if cur[0] > 0.0 && direction[0] < 0.0 {
+            ds = ds.min((ZERO_APPROACH * cur[0] / -direction[0]).max(opts.ds_min));
+        }
         let accepted = loop {
             let predicted: Vec<f64> = cur
                 .iter()
@@ -386,6 +433,19 @@ fn follow(
         let (speed, lateral, amplitude) = (orbit.speed, orbit.lateral_peak(), orbit.peaks[0]);
         if speed < v_range.0 || speed > v_range.1 {
             return Ok((orbits, format!("the speed {speed:.6} m/s leaves the range")));
+        }
+        if let Some(edge) = graze::flange_edge(shooting.model()) {
+            let last = &orbits[orbits.len() - 1];
+            if let Some(w) = graze::crossed(last, &orbit, edge) {
+                match graze::locate_graze(&shooting, last, &orbit, w, edge, check) {
+                    Ok(touch) if touch.speed >= v_range.0 && touch.speed <= v_range.1 => {
+                        orbits.push(touch)
+                    }
+                    Err(BogieError::Interrupted) => return Err(BogieError::Interrupted),
+                    // Not located: the contact's speed is interpolated between the points.
+                    _ => {}
+                }
+            }
         }
         orbits.push(orbit);
         if lateral > opts.max_lateral {

@@ -40,7 +40,8 @@ pub type Tangents = SMatrix<f64, 8, 10>;
 pub struct FlowEnd {
     /// The state after the span.
     pub state: State,
-    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` at the step ends, start included (m, m,
+    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` along the span (step ends and the
+    /// cubic's extrema between them, [`track`]; m, m,
     /// rad, rad).
     pub peaks: [f64; 4],
 }
@@ -59,9 +60,76 @@ pub struct Flow<'a> {
     kinks: bool,
 }
 
-fn track(peaks: &mut [f64; 4], x: &State) {
-    for (p, v) in peaks.iter_mut().zip(x.iter()) {
-        *p = p.max(v.abs());
+/// The peaks `|y_f|, |y_r|, |psi_f|, |psi_r|` of a step from `x0` to `x1` (span `span`, s)
+/// taken into `peaks`: the end's values, and where a displacement's velocity changes sign
+/// within the step the extremum of the cubic through both ends' values and velocities
+/// (accurate to the fourth order in the step, where the step ends alone are to the second).
+fn track(peaks: &mut [f64; 4], x0: &State, x1: &State, span: f64) {
+    for i in 0..4 {
+        let mut p = peaks[i].max(x1[i].abs());
+        if x0[4 + i] * x1[4 + i] < 0.0 {
+            let cubic = Hermite::new(x0[i], x0[4 + i], x1[i], x1[4 + i], span);
+            for t in cubic.turning_points() {
+                p = p.max(cubic.at(t).abs());
+            }
+        }
+        peaks[i] = p;
+    }
+}
+
+/// The peaks of a start state: its displacements' sizes.
+fn start_peaks(x: &State) -> [f64; 4] {
+    [x[0].abs(), x[1].abs(), x[2].abs(), x[3].abs()]
+}
+
+/// The cubic Hermite interpolant of a displacement over a step, in the step's fraction
+/// `t` in [0, 1]: values `y0, y1` and slopes `d0, d1` (per unit of `t`) at the ends.
+#[derive(Debug, Clone, Copy)]
+struct Hermite {
+    y0: f64,
+    d0: f64,
+    y1: f64,
+    d1: f64,
+}
+
+impl Hermite {
+    /// The cubic through the displacements `y0, y1` (m) and velocities `v0, v1` (m/s) at
+    /// the ends of a step of `span` (s).
+    fn new(y0: f64, v0: f64, y1: f64, v1: f64, span: f64) -> Self {
+        Hermite {
+            y0,
+            d0: span * v0,
+            y1,
+            d1: span * v1,
+        }
+    }
+
+    fn at(&self, t: f64) -> f64 {
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * self.y0
+            + (t3 - 2.0 * t2 + t) * self.d0
+            + (-2.0 * t3 + 3.0 * t2) * self.y1
+            + (t3 - t2) * self.d1
+    }
+
+    /// The fractions in (0, 1) where the cubic's slope vanishes, in increasing order.
+    fn turning_points(&self) -> impl Iterator<Item = f64> {
+        // The slope in t: a t^2 + b t + c.
+        let a = 6.0 * (self.y0 - self.y1) + 3.0 * (self.d0 + self.d1);
+        let b = -6.0 * (self.y0 - self.y1) - 4.0 * self.d0 - 2.0 * self.d1;
+        let c = self.d0;
+        let mut roots = [f64::NAN; 2];
+        if a.abs() > 1e-300 {
+            let disc = b * b - 4.0 * a * c;
+            if disc >= 0.0 {
+                let q = -0.5 * (b + b.signum() * disc.sqrt());
+                roots = [q / a, if q != 0.0 { c / q } else { f64::NAN }];
+            }
+        } else if b != 0.0 {
+            roots[0] = -c / b;
+        }
+        roots.sort_by(f64::total_cmp);
+        roots.into_iter().filter(|t| *t > 0.0 && *t < 1.0)
     }
 }
 
@@ -187,11 +255,11 @@ impl<'a> Flow<'a> {
     /// (fractions of `tau`; their sum is the span's share of `tau`).
     pub fn run(&self, x0: &State, tau: f64, mesh: &[f64]) -> Result<FlowEnd> {
         let mut x = *x0;
-        let mut peaks = [0.0; 4];
-        track(&mut peaks, &x);
+        let mut peaks = start_peaks(&x);
         for &h in mesh {
+            let before = x;
             x = self.advance(&x, tau, h)?;
-            track(&mut peaks, &x);
+            track(&mut peaks, &before, &x, tau * h);
         }
         Ok(FlowEnd { state: x, peaks })
     }
@@ -284,9 +352,9 @@ impl<'a> Flow<'a> {
         for i in 0..8 {
             z[(i, i)] = 1.0;
         }
-        let mut peaks = [0.0; 4];
-        track(&mut peaks, &x);
+        let mut peaks = start_peaks(&x);
         for &h in mesh {
+            let before = x;
             // The whole step on the start's branches (its state is the plain step's); cut
             // only where the pieces say so.
             let on = self.branches(&x);
@@ -297,12 +365,12 @@ impl<'a> Flow<'a> {
                     for (fraction, held) in pieces {
                         (x, z) = self.step_with_tangents(&x, &z, tau, fraction * h, held)?;
                     }
-                    track(&mut peaks, &x);
+                    track(&mut peaks, &before, &x, tau * h);
                     continue;
                 }
             }
             (x, z) = (end, dz);
-            track(&mut peaks, &x);
+            track(&mut peaks, &before, &x, tau * h);
         }
         Ok((FlowEnd { state: x, peaks }, z))
     }
@@ -314,36 +382,11 @@ impl<'a> Flow<'a> {
 /// beyond zero, if the function has the same sign at both ends and the extremum has the
 /// other (the earliest such extremum).
 fn excursion(y0: f64, v0: f64, y1: f64, v1: f64, span: f64, offset: f64) -> Option<f64> {
-    let (d0, d1) = (span * v0, span * v1);
-    let cubic = |t: f64| {
-        let (t2, t3) = (t * t, t * t * t);
-        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
-            + (t3 - 2.0 * t2 + t) * d0
-            + (-2.0 * t3 + 3.0 * t2) * y1
-            + (t3 - t2) * d1
-            + offset
-    };
+    let cubic = Hermite::new(y0, v0, y1, v1, span);
     let start = y0 + offset;
-    // The cubic's derivative in t: a t^2 + b t + c.
-    let a = 6.0 * (y0 - y1) + 3.0 * (d0 + d1);
-    let b = -6.0 * (y0 - y1) - 4.0 * d0 - 2.0 * d1;
-    let c = d0;
-    let mut roots = [f64::NAN; 2];
-    if a.abs() > 1e-300 {
-        let disc = b * b - 4.0 * a * c;
-        if disc < 0.0 {
-            return None;
-        }
-        let q = -0.5 * (b + b.signum() * disc.sqrt());
-        roots = [q / a, if q != 0.0 { c / q } else { f64::NAN }];
-    } else if b != 0.0 {
-        roots[0] = -c / b;
-    }
-    roots.sort_by(f64::total_cmp);
-    roots
-        .into_iter()
-        .filter(|t| *t > 0.0 && *t < 1.0)
-        .find(|&t| (cubic(t) > 0.0) != (start > 0.0))
+    cubic
+        .turning_points()
+        .find(|&t| (cubic.at(t) + offset > 0.0) != (start > 0.0))
 }
 
 /// A uniform mesh of `n` steps over the scaled time `[0, 1]`.

@@ -146,7 +146,8 @@ pub struct Orbit {
     pub period: f64,
     /// The start states of the segments (the first is the orbit's state at `t = 0`).
     pub starts: Vec<State>,
-    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` over the orbit's step ends (m, m, rad,
+    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` over the orbit (its steps' ends and the
+    /// cubic extrema between them; m, m, rad,
     /// rad).
     pub peaks: [f64; 4],
     /// The monodromy matrix.
