@@ -276,29 +276,44 @@ impl<'a> Flow<'a> {
         Ok(out)
     }
 
-    /// The local error of each step of `mesh` along the flow from `x0`: the largest
-    /// difference between one step and two half steps, each component divided by `scale`
-    /// (the motion's displacement and velocity sizes).
+    /// The local error of each step of `mesh` along a flow whose states at the steps' ends
+    /// are `states` (start included; `mesh.len() + 1` of them), each component divided by
+    /// `scale` (the motion's displacement and velocity sizes).
+    ///
+    /// Two steps `h1, h2` make the errors `C h1^5 + C h2^5` where one step of `h1 + h2`
+    /// from the same state makes `C (h1 + h2)^5`: the largest difference between that
+    /// double step and the two steps' end gives `C`, and each step's error is `C h^5` (one
+    /// double step for two steps of the flow, instead of a step and two half steps for
+    /// each). An odd last step takes the estimate of the pair before it.
     pub fn local_errors(
         &self,
-        x0: &State,
+        states: &[State],
         tau: f64,
         mesh: &[f64],
         scale: (f64, f64),
     ) -> Result<Vec<f64>> {
-        let mut x = *x0;
-        let mut out = Vec::with_capacity(mesh.len());
-        for &h in mesh {
-            let one = self.advance(&x, tau, h)?;
-            let half = self.advance(&x, tau, 0.5 * h)?;
-            let two = self.advance(&half, tau, 0.5 * h)?;
+        debug_assert_eq!(states.len(), mesh.len() + 1);
+        let n = mesh.len();
+        let mut out = Vec::with_capacity(n);
+        let mut c = 0.0_f64;
+        let mut k = 0;
+        while k + 1 < n {
+            let (h1, h2) = (mesh[k], mesh[k + 1]);
+            let double = self.advance(&states[k], tau, h1 + h2)?;
+            let two = &states[k + 2];
             let mut e = 0.0_f64;
             for i in 0..8 {
                 let sc = if i < 4 { scale.0 } else { scale.1 };
-                e = e.max(((one[i] - two[i]) / sc).abs());
+                e = e.max(((double[i] - two[i]) / sc).abs());
             }
-            out.push(e);
-            x = two;
+            let weight = (h1 + h2).powi(5) - h1.powi(5) - h2.powi(5);
+            c = if weight > 0.0 { e / weight } else { 0.0 };
+            out.push(c * h1.powi(5));
+            out.push(c * h2.powi(5));
+            k += 2;
+        }
+        if k < n {
+            out.push(c * mesh[k].powi(5));
         }
         Ok(out)
     }
@@ -347,7 +362,32 @@ impl<'a> Flow<'a> {
         tau: f64,
         mesh: &[f64],
     ) -> Result<(FlowEnd, Tangents)> {
+        self.tangent_run(x0, tau, mesh, None)
+    }
+
+    /// [`Flow::run_with_tangents`] with the states at the steps' ends (start included).
+    pub fn run_with_tangents_and_states(
+        &self,
+        x0: &State,
+        tau: f64,
+        mesh: &[f64],
+    ) -> Result<(FlowEnd, Tangents, Vec<State>)> {
+        let mut states = Vec::with_capacity(mesh.len() + 1);
+        let (end, z) = self.tangent_run(x0, tau, mesh, Some(&mut states))?;
+        Ok((end, z, states))
+    }
+
+    fn tangent_run(
+        &self,
+        x0: &State,
+        tau: f64,
+        mesh: &[f64],
+        mut states: Option<&mut Vec<State>>,
+    ) -> Result<(FlowEnd, Tangents)> {
         let mut x = *x0;
+        if let Some(s) = states.as_deref_mut() {
+            s.push(x);
+        }
         let mut z = Tangents::zeros();
         for i in 0..8 {
             z[(i, i)] = 1.0;
@@ -366,11 +406,17 @@ impl<'a> Flow<'a> {
                         (x, z) = self.step_with_tangents(&x, &z, tau, fraction * h, held)?;
                     }
                     track(&mut peaks, &before, &x, tau * h);
+                    if let Some(s) = states.as_deref_mut() {
+                        s.push(x);
+                    }
                     continue;
                 }
             }
             (x, z) = (end, dz);
             track(&mut peaks, &before, &x, tau * h);
+            if let Some(s) = states.as_deref_mut() {
+                s.push(x);
+            }
         }
         Ok((FlowEnd { state: x, peaks }, z))
     }

@@ -2,8 +2,9 @@
 //! makes about the same local error.
 //!
 //! The local error of an RK4 step of length `h` is about `C h^5`, where `C` depends on the
-//! solution's fifth derivatives there. With the errors `e_k` of the steps of a mesh (one
-//! step against two half steps, [`crate::orbit::flow::Flow::local_errors`]) the density
+//! solution's fifth derivatives there. With the errors `e_k` of the steps of a mesh (each
+//! pair of steps against one double step from the orbit's states,
+//! [`crate::orbit::flow::Flow::local_errors`]) the density
 //! `c_k = e_k^(1/5) / h_k` estimates `C^(1/5)`; a mesh with the steps `h` where
 //! `h c = local_tol^(1/5)` makes each step's error about `local_tol`. Its number of steps
 //! is `I / local_tol^(1/5)` with `I` the integral of `c` over the period, clamped to

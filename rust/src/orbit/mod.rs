@@ -163,6 +163,9 @@ pub struct Orbit {
     /// The derivatives of the continuity residuals at the orbit (8 m x (8 m + 2)): the
     /// Newton matrix of the next solve near it (chord iterations).
     pub jacobian: DMatrix<f64>,
+    /// The states at the ends of each segment's steps (its start included), segment by
+    /// segment.
+    pub states: Vec<Vec<State>>,
 }
 
 impl Orbit {
@@ -207,6 +210,38 @@ pub fn state_scales(starts: &[State]) -> (f64, f64) {
     (pos.max(f64::MIN_POSITIVE), vel.max(f64::MIN_POSITIVE))
 }
 
+/// Broyden's update of the chord matrix `jac` (the continuity residuals' derivatives) after
+/// the step `step` changed the residuals from `before` to `after`: the least change, in the
+/// norm with the squared inverse scales `weights` of the unknowns, that makes
+/// `jac step = after - before`. It makes the chord iterations converge superlinearly.
+fn broyden(jac: &mut DMatrix<f64>, step: &[f64], weights: &[f64], before: &[f64], after: &[f64]) {
+    let denominator: f64 = step.iter().zip(weights).map(|(s, w)| w * s * s).sum();
+    if !(denominator.is_finite() && denominator > 0.0) {
+        return;
+    }
+    for r in 0..jac.nrows() {
+        let predicted: f64 = (0..step.len()).map(|c| jac[(r, c)] * step[c]).sum();
+        let miss = (after[r] - before[r] - predicted) / denominator;
+        for c in 0..step.len() {
+            jac[(r, c)] += miss * weights[c] * step[c];
+        }
+    }
+}
+
+/// What [`Shooting::linearised`] gives at the unknowns.
+struct Linearised {
+    /// The continuity residuals (8 m).
+    g: Vec<f64>,
+    /// Their derivatives (8 m x (8 m + 2)).
+    jac: DMatrix<f64>,
+    /// Each segment's tangents.
+    tangents: Vec<Tangents>,
+    /// The peaks along the orbit.
+    peaks: [f64; 4],
+    /// Each segment's states at its steps' ends.
+    states: Vec<Vec<State>>,
+}
+
 fn starts_of(u: &[f64], m: usize) -> Vec<State> {
     (0..m)
         .map(|j| State::from_column_slice(&u[8 * j..8 * j + 8]))
@@ -244,12 +279,18 @@ impl<'a> Shooting<'a> {
     pub fn adapted_mesh(&self, orbit: &Orbit) -> Result<Vec<f64>> {
         let scale = state_scales(&orbit.starts);
         let flow = Flow::new(self.model, orbit.speed);
-        let mut errors = Vec::with_capacity(self.mesh.len());
+        let per = orbit.mesh.len() / orbit.starts.len();
+        let mut errors = Vec::with_capacity(orbit.mesh.len());
         for (j, start) in orbit.starts.iter().enumerate() {
-            errors.extend(flow.local_errors(start, orbit.period, self.segment(j), scale)?);
+            let steps = &orbit.mesh[j * per..(j + 1) * per];
+            let states = match orbit.states.get(j) {
+                Some(s) if s.len() == steps.len() + 1 => s.clone(),
+                _ => flow.states(start, orbit.period, steps)?,
+            };
+            errors.extend(flow.local_errors(&states, orbit.period, steps, scale)?);
         }
         Ok(equidistribute(
-            &self.mesh,
+            &orbit.mesh,
             &errors,
             &self.opts.mesh(),
             self.opts.segments,
@@ -306,9 +347,8 @@ impl<'a> Shooting<'a> {
     }
 
     /// The continuity residuals, their derivatives (8 m x (8 m + 2)) and the segments'
-    /// tangents.
-    #[allow(clippy::type_complexity)]
-    fn linearised(&self, u: &[f64]) -> Result<(Vec<f64>, DMatrix<f64>, Vec<Tangents>, [f64; 4])> {
+    /// tangents, peaks and states.
+    fn linearised(&self, u: &[f64]) -> Result<Linearised> {
         let m = self.opts.segments;
         let n = 8 * m;
         let (period, v) = self.check_unknowns(u)?;
@@ -318,8 +358,11 @@ impl<'a> Shooting<'a> {
         let mut jac = DMatrix::zeros(n, n + 2);
         let mut tangents = Vec::with_capacity(m);
         let mut peaks = [0.0_f64; 4];
+        let mut states = Vec::with_capacity(m);
         for j in 0..m {
-            let (end, z) = flow.run_with_tangents(&starts[j], period, self.segment(j))?;
+            let (end, z, path) =
+                flow.run_with_tangents_and_states(&starts[j], period, self.segment(j))?;
+            states.push(path);
             let k = (j + 1) % m;
             for i in 0..8 {
                 g[8 * j + i] = end.state[i] - starts[k][i];
@@ -335,12 +378,18 @@ impl<'a> Shooting<'a> {
                 peaks[k] = peaks[k].max(end.peaks[k]);
             }
         }
-        Ok((g, jac, tangents, peaks))
+        Ok(Linearised {
+            g,
+            jac,
+            tangents,
+            peaks,
+            states,
+        })
     }
 
     /// The derivatives of the continuity residuals at the unknowns `u` (8 m x (8 m + 2)).
     pub fn derivatives(&self, u: &[f64]) -> Result<DMatrix<f64>> {
-        Ok(self.linearised(u)?.1)
+        Ok(self.linearised(u)?.jac)
     }
 
     /// The monodromy matrix of the segments' tangents.
@@ -379,14 +428,23 @@ impl<'a> Shooting<'a> {
         let mut u = u0.to_vec();
         let mut last_step = f64::INFINITY;
         let mut jac: Option<DMatrix<f64>> = near.filter(|j| j.shape() == (n, n + 2)).cloned();
+        // The last step taken (scaled as below) and the residuals before it, for Broyden's
+        // update of the chord matrix.
+        let mut taken: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
         for iteration in 1..=self.opts.max_iterations {
             check()?;
-            let g = match &jac {
-                Some(_) => self.residual(&u)?.0,
-                None => {
-                    let (g, j, _, _) = self.linearised(&u)?;
-                    jac = Some(j);
+            let g = match &mut jac {
+                Some(j) => {
+                    let g = self.residual(&u)?.0;
+                    if let Some((step, weights, g_before)) = taken.take() {
+                        broyden(j, &step, &weights, &g_before, &g);
+                    }
                     g
+                }
+                None => {
+                    let lin = self.linearised(&u)?;
+                    jac = Some(lin.jac);
+                    lin.g
                 }
             };
             let j = jac.as_ref().expect("a Jacobian");
@@ -417,9 +475,11 @@ impl<'a> Shooting<'a> {
             }
             // A step larger than the orbit itself is cut to its size (a guess far off).
             let damping = if size > 1.0 { 1.0 / size } else { 1.0 };
+            let weights: Vec<f64> = (0..n + 2).map(|i| scale(i).powi(-2)).collect();
             for i in 0..n + 2 {
                 u[i] += damping * step[i];
             }
+            taken = Some((step.iter().map(|s| damping * s).collect(), weights, g));
             if size <= self.opts.tol {
                 return self.orbit_at(&u, iteration);
             }
@@ -510,7 +570,13 @@ impl<'a> Shooting<'a> {
     /// The orbit of the converged unknowns `u`, with its derivatives and multipliers.
     fn orbit_at(&self, u: &[f64], iterations: usize) -> Result<Orbit> {
         let m = self.opts.segments;
-        let (g, jacobian, tangents, peaks) = self.linearised(u)?;
+        let Linearised {
+            g,
+            jac: jacobian,
+            tangents,
+            peaks,
+            states,
+        } = self.linearised(u)?;
         let starts = starts_of(u, m);
         let (pos, vel) = state_scales(&starts);
         let residual = g
@@ -530,6 +596,7 @@ impl<'a> Shooting<'a> {
             residual,
             mesh: self.mesh.clone(),
             jacobian,
+            states,
         })
     }
 
