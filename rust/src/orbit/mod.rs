@@ -210,6 +210,33 @@ pub fn state_scales(starts: &[State]) -> (f64, f64) {
     (pos.max(f64::MIN_POSITIVE), vel.max(f64::MIN_POSITIVE))
 }
 
+/// The scales of the unknowns `u` (`m` segments): the orbit's largest displacement or
+/// velocity for each state component, the period, the speed.
+fn unknown_scales(u: &[f64], m: usize) -> Vec<f64> {
+    let (pos, vel) = state_scales(&starts_of(u, m));
+    let n = 8 * m;
+    (0..n + 2)
+        .map(|i| {
+            if i >= n {
+                u[i]
+            } else if i % 8 < 4 {
+                pos
+            } else {
+                vel
+            }
+        })
+        .collect()
+}
+
+/// The largest component of the Newton step `step` at `u` relative to its unknown's scale.
+fn scaled_size(u: &[f64], step: &DVector<f64>, m: usize) -> f64 {
+    unknown_scales(u, m)
+        .iter()
+        .zip(step.iter())
+        .map(|(scale, s)| (s / scale).abs())
+        .fold(0.0, f64::max)
+}
+
 /// Broyden's update of the chord matrix `jac` (the continuity residuals' derivatives) after
 /// the step `step` changed the residuals from `before` to `after`: the least change, in the
 /// norm with the squared inverse scales `weights` of the unknowns, that makes
@@ -406,9 +433,11 @@ impl<'a> Shooting<'a> {
     /// each iteration (a stop request ends the solve with its error).
     ///
     /// With `near`, the derivatives of an orbit close by, the first iterations are chord
-    /// iterations on them (one flow map each instead of the variational equations); they are
-    /// computed afresh when a step does not at least halve. The derivatives at the solution
-    /// are computed once at the end (the monodromy matrix).
+    /// iterations on them (one flow map each instead of the variational equations), with
+    /// Broyden's update after each step; they are computed afresh when a step does not at
+    /// least halve. The derivatives at the solution are computed once at the end (the
+    /// monodromy matrix); after chord iterations they also check the convergence (Newton's
+    /// step on them must be within the tolerance too, else the iterations go on from them).
     pub fn solve(
         &self,
         u0: &[f64],
@@ -431,40 +460,34 @@ impl<'a> Shooting<'a> {
         // The last step taken (scaled as below) and the residuals before it, for Broyden's
         // update of the chord matrix.
         let mut taken: Option<(Vec<f64>, Vec<f64>, Vec<f64>)> = None;
+        // The exact linearisation at `u` where a chord step's convergence was checked and
+        // refuted: the next iteration's Newton matrix.
+        let mut pending: Option<Linearised> = None;
         for iteration in 1..=self.opts.max_iterations {
             check()?;
-            let g = match &mut jac {
-                Some(j) => {
-                    let g = self.residual(&u)?.0;
-                    if let Some((step, weights, g_before)) = taken.take() {
-                        broyden(j, &step, &weights, &g_before, &g);
+            let fresh = jac.is_none() || pending.is_some();
+            let g = if let Some(lin) = pending.take() {
+                jac = Some(lin.jac);
+                lin.g
+            } else {
+                match &mut jac {
+                    Some(j) => {
+                        let g = self.residual(&u)?.0;
+                        if let Some((step, weights, g_before)) = taken.take() {
+                            broyden(j, &step, &weights, &g_before, &g);
+                        }
+                        g
                     }
-                    g
-                }
-                None => {
-                    let lin = self.linearised(&u)?;
-                    jac = Some(lin.jac);
-                    lin.g
+                    None => {
+                        let lin = self.linearised(&u)?;
+                        jac = Some(lin.jac);
+                        lin.g
+                    }
                 }
             };
             let j = jac.as_ref().expect("a Jacobian");
             let step = self.newton_step(&u, &g, j, closing, iteration)?;
-            let (pos, vel) = state_scales(&starts_of(&u, m));
-            let scale = |i: usize| -> f64 {
-                if i == n {
-                    u[n]
-                } else if i == n + 1 {
-                    u[n + 1]
-                } else if i % 8 < 4 {
-                    pos
-                } else {
-                    vel
-                }
-            };
-            let mut size = 0.0_f64;
-            for i in 0..n + 2 {
-                size = size.max((step[i] / scale(i)).abs());
-            }
+            let size = scaled_size(&u, &step, m);
             if !size.is_finite() {
                 return Err(BogieError::NonFinite {
                     what: format!(
@@ -475,19 +498,34 @@ impl<'a> Shooting<'a> {
             }
             // A step larger than the orbit itself is cut to its size (a guess far off).
             let damping = if size > 1.0 { 1.0 / size } else { 1.0 };
-            let weights: Vec<f64> = (0..n + 2).map(|i| scale(i).powi(-2)).collect();
+            let weights: Vec<f64> = unknown_scales(&u, m).iter().map(|s| s.powi(-2)).collect();
             for i in 0..n + 2 {
                 u[i] += damping * step[i];
             }
             taken = Some((step.iter().map(|s| damping * s).collect(), weights, g));
             if size <= self.opts.tol {
-                return self.orbit_at(&u, iteration);
+                // The derivatives at the solution (the orbit's monodromy matrix) also check
+                // a chord step's convergence: Newton's step on them must be as small.
+                let lin = self.linearised(&u)?;
+                if fresh {
+                    return self.orbit_from(&u, lin, iteration);
+                }
+                let exact = self.newton_step(&u, &lin.g, &lin.jac, closing, iteration)?;
+                if scaled_size(&u, &exact, m) <= self.opts.tol {
+                    return self.orbit_from(&u, lin, iteration);
+                }
+                pending = Some(lin);
+                taken = None;
+                last_step = size;
+                continue;
             }
             // Where an orbit grazes the flange's dead band the discrete map is not
             // differentiable at the scale of the kinks' location (a piece of a step
             // appears or vanishes): Newton's steps stall there instead of shrinking. A
-            // stall below STALL times the tolerance is accepted as converged.
-            if iteration >= 5 && size <= STALL * self.opts.tol && size >= 0.5 * last_step {
+            // stall below STALL times the tolerance is accepted as converged (of Newton's
+            // steps on fresh derivatives only: a chord step that stalls is one on
+            // derivatives gone stale, and refreshes them below).
+            if fresh && iteration >= 5 && size <= STALL * self.opts.tol && size >= 0.5 * last_step {
                 return self.orbit_at(&u, iteration);
             }
             if iteration > 3 && size > 4.0 * last_step {
@@ -569,6 +607,11 @@ impl<'a> Shooting<'a> {
 
     /// The orbit of the converged unknowns `u`, with its derivatives and multipliers.
     fn orbit_at(&self, u: &[f64], iterations: usize) -> Result<Orbit> {
+        self.orbit_from(u, self.linearised(u)?, iterations)
+    }
+
+    /// The orbit of the converged unknowns `u` from their linearisation `lin`.
+    fn orbit_from(&self, u: &[f64], lin: Linearised, iterations: usize) -> Result<Orbit> {
         let m = self.opts.segments;
         let Linearised {
             g,
@@ -576,7 +619,7 @@ impl<'a> Shooting<'a> {
             tangents,
             peaks,
             states,
-        } = self.linearised(u)?;
+        } = lin;
         let starts = starts_of(u, m);
         let (pos, vel) = state_scales(&starts);
         let residual = g
