@@ -120,6 +120,20 @@ def test_the_default_bogie_hunts_on_its_flange_from_the_critical_speed(diagram):
     assert abs(peak - expected) <= 0.02 * expected
 
 
+def test_an_orbit_whose_monodromy_needs_more_steps_than_its_states_gets_them():
+    # Just past the front wheelset's flange contact of the soft bogie, the mesh that the
+    # states' local errors ask for (1450 steps) leaves the trivial multiplier 4.2e-7 from 1;
+    # the orbit is solved again on halved steps until it is within 2.5e-7. Capped at 1600
+    # steps (no halving) it keeps the miss, and it is the same orbit.
+    soft = FLANGED.replace(k_y=1e5)
+    orbit = br.periodic_orbit(soft, 68.6456, **MODEL)
+    assert abs(orbit.trivial_multiplier - 1.0) <= 2.5e-7
+    coarse = br.periodic_orbit(soft, 68.6456, max_steps=1600, **MODEL)
+    assert coarse.steps < orbit.steps and abs(coarse.trivial_multiplier - 1.0) > 2.5e-7
+    assert abs(coarse.period - orbit.period) <= 1e-7 * orbit.period
+    assert abs(coarse.amplitude["y_f"] - orbit.amplitude["y_f"]) <= 1e-6 * orbit.amplitude["y_f"]
+
+
 def test_periodic_orbit_from_a_simulation_is_the_diagrams(diagram):
     i = len(diagram) // 2
     orbit = br.periodic_orbit(FLANGED, float(diagram.speed[i]), **MODEL)

@@ -46,7 +46,7 @@ def nonlinear_sensitivities(
     steps: int = 256,
     max_steps: int = 8192,
     local_tol: float = 1e-12,
-    segments: int = 1,
+    segments: int = 2,
     tol: float = 1e-10,
     max_iterations: int = 30,
     start_amplitude: float = 1e-6,

@@ -229,7 +229,7 @@ def bifurcation_diagram(
     steps: int = 256,
     max_steps: int = 8192,
     local_tol: float = 1e-12,
-    segments: int = 1,
+    segments: int = 2,
     tol: float = 1e-10,
     max_iterations: int = 30,
     start_amplitude: float = 1e-6,
@@ -263,7 +263,9 @@ def bifurcation_diagram(
         The model (see :func:`periodic_orbit`).
     steps, max_steps, local_tol, segments, tol, max_iterations
         The discretisation and the Newton solver of each orbit (see
-        :func:`periodic_orbit`).
+        :func:`periodic_orbit`). ``segments`` is 2 by default here: the two halves of
+        each orbit are integrated side by side on two threads (the results do not depend
+        on the number of threads).
     start_amplitude : float
         ``y_f(0)`` of the first orbit of a branch, m.
     ds, ds_min, ds_max : float

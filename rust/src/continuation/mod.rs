@@ -370,7 +370,7 @@ fn follow(
                     // Below CORNER_STEP a turn is a corner of the branch (the orbit grazing
                     // the flange's dead band), not a jump to another sheet.
                     if (turn >= 0.9 && correction <= 0.5 * ds) || ds <= CORNER_STEP {
-                        break Some((orbit, ds, correction / ds));
+                        break Some((orbit, ds, correction / ds, closing));
                     }
                     format!(
                         "the step turns the branch by {:.0} degrees (correction {correction:.3e} of step {ds:.3e})",
@@ -403,9 +403,10 @@ fn follow(
                 });
             }
         };
-        let Some((orbit, used, relative)) = accepted else {
+        let Some((orbit, used, relative, closing)) = accepted else {
             return Ok((orbits, "the orbit leaves the model's range".to_string()));
         };
+        let orbit = shooting.refined(orbit, &closing, check)?;
         // The correction grows with the branch's curvature times the step: aim it at
         // CORRECTION_TARGET of the step, changing the step by at most 2 either way.
         let factor = if orbit.iterations >= SHRINK_ITERATIONS {
@@ -416,12 +417,8 @@ fn follow(
                 .clamp(0.5, 2.0)
         };
         ds = (used * factor).clamp(opts.ds_min, opts.ds_max);
-        if m == 1 {
-            // The next orbit on the mesh adapted to this one (with several segments the
-            // mesh stays that of the branch's start: moving it would move the segments'
-            // start states).
-            shooting = shooting.with_mesh(shooting.adapted_mesh(&orbit)?);
-        }
+        // The next orbit on the mesh adapted to this one (whose segments keep their spans).
+        shooting = shooting.with_mesh(shooting.adapted_mesh(&orbit)?);
         // Through zero amplitude the section y_f' = 0 finds the same cycles half a period
         // on (y_f(0) < 0): the branch has passed through the straight running.
         if orbit.state0()[0] * orbits[orbits.len() - 1].state0()[0] < 0.0 {
@@ -439,7 +436,8 @@ fn follow(
             if let Some(w) = graze::crossed(last, &orbit, edge) {
                 match graze::locate_graze(&shooting, last, &orbit, w, edge, check) {
                     Ok(touch) if touch.speed >= v_range.0 && touch.speed <= v_range.1 => {
-                        orbits.push(touch)
+                        let at = Closing::Amplitude(touch.state0()[0]);
+                        orbits.push(shooting.refined(touch, &at, check)?)
                     }
                     Err(BogieError::Interrupted) => return Err(BogieError::Interrupted),
                     // Not located: the contact's speed is interpolated between the points.

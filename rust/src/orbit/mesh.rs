@@ -8,7 +8,8 @@
 //! `c_k = e_k^(1/5) / h_k` estimates `C^(1/5)`; a mesh with the steps `h` where
 //! `h c = local_tol^(1/5)` makes each step's error about `local_tol`. Its number of steps
 //! is `I / local_tol^(1/5)` with `I` the integral of `c` over the period, clamped to
-//! `[min_steps, max_steps]` and rounded up to a multiple of the segments. The density is
+//! `[min_steps, max_steps]`. With several shooting segments each keeps its span and gets
+//! the same number of steps, those its segment of largest `I` needs. The density is
 //! kept above a tenth of its mean, so that no part of the orbit is left with few steps
 //! where the estimate happened to be small.
 //!
@@ -57,13 +58,15 @@ impl MeshOptions {
 }
 
 /// The mesh (steps in scaled time, summing to the same total as `mesh`) that spreads the
-/// local errors `errors` of the steps of `mesh` evenly (module docs); its length is a
-/// multiple of `multiple_of`.
+/// local errors `errors` of the steps of `mesh` evenly (module docs), cut into `segments`
+/// segments of equal numbers of steps (`mesh.len()` is a multiple of `segments`) that keep
+/// their spans: the segments' ends stay where they are, and with them the multiple
+/// shooting's start states. Each segment gets the steps its worst segment needs.
 pub fn equidistribute(
     mesh: &[f64],
     errors: &[f64],
     opts: &MeshOptions,
-    multiple_of: usize,
+    segments: usize,
 ) -> Vec<f64> {
     let total: f64 = mesh.iter().sum();
     let density: Vec<f64> = mesh
@@ -74,15 +77,41 @@ pub fn equidistribute(
     let integral: f64 = density.iter().zip(mesh).map(|(c, h)| c * h).sum();
     let floor = 0.1 * integral / total;
     let density: Vec<f64> = density.iter().map(|c| c.max(floor)).collect();
-    let integral: f64 = density.iter().zip(mesh).map(|(c, h)| c * h).sum();
-    let wanted = if integral.is_finite() && integral > 0.0 {
-        (integral / opts.local_tol.powf(0.2)).ceil()
+    let per = mesh.len() / segments;
+    let parts: Vec<(&[f64], &[f64])> = (0..segments)
+        .map(|j| {
+            (
+                &mesh[j * per..(j + 1) * per],
+                &density[j * per..(j + 1) * per],
+            )
+        })
+        .collect();
+    let worst = parts
+        .iter()
+        .map(|(h, c)| c.iter().zip(*h).map(|(c, h)| c * h).sum::<f64>())
+        .fold(0.0_f64, f64::max);
+    let wanted = if worst.is_finite() && worst > 0.0 {
+        (worst / opts.local_tol.powf(0.2)).ceil()
     } else {
-        opts.min_steps as f64
+        (opts.min_steps / segments) as f64
     };
-    let mut n = (wanted as usize).clamp(opts.min_steps, opts.max_steps);
-    n = n.div_ceil(multiple_of) * multiple_of;
-    // Invert the cumulative integral of the (piecewise-constant) density at n equal parts.
+    let n = (wanted as usize).clamp(
+        opts.min_steps.div_ceil(segments),
+        (opts.max_steps / segments).max(1),
+    );
+    let mut out = Vec::with_capacity(n * segments);
+    for (h, c) in parts {
+        out.extend(place(h, c, n));
+    }
+    out
+}
+
+/// `n` steps over the span of the steps `mesh`, each with the same integral of the
+/// piecewise-constant density `density` (per step of `mesh`): the inverse of its cumulative
+/// integral at `n` equal parts.
+fn place(mesh: &[f64], density: &[f64], n: usize) -> Vec<f64> {
+    let total: f64 = mesh.iter().sum();
+    let integral: f64 = density.iter().zip(mesh).map(|(c, h)| c * h).sum();
     let piece = integral / n as f64;
     let mut out = Vec::with_capacity(n);
     let (mut k, mut below, mut start) = (0usize, 0.0_f64, 0.0_f64);
@@ -141,5 +170,38 @@ mod tests {
         assert!(outside_step > 5.0 * (1.0 / 32.0) / inside as f64);
         let sum: f64 = fine.iter().sum();
         assert!((sum - 1.0).abs() <= 4.0 * fine.len() as f64 * f64::EPSILON);
+    }
+
+    /// With segments, errors concentrated in one segment refine it and leave the others'
+    /// spans (the segments' ends) where they were, with as many steps each.
+    #[test]
+    fn segments_keep_their_spans() {
+        let opts = MeshOptions {
+            min_steps: 16,
+            max_steps: 4096,
+            local_tol: 1e-12,
+        };
+        let mesh = vec![1.0 / 32.0; 32];
+        let mut errors = vec![1e-12; 32];
+        errors[3] = 1e-7;
+        let out = equidistribute(&mesh, &errors, &opts, 4);
+        let per = out.len() / 4;
+        assert_eq!(out.len(), 4 * per);
+        assert!(per > 8, "{per} steps a segment");
+        for j in 0..4 {
+            let span: f64 = out[j * per..(j + 1) * per].iter().sum();
+            assert!(
+                (span - 0.25).abs() <= 4.0 * per as f64 * f64::EPSILON,
+                "{j}: {span}"
+            );
+        }
+        // The refined step lies in segment 0: its smallest step is smaller than the others'.
+        let smallest = |j: usize| {
+            out[j * per..(j + 1) * per]
+                .iter()
+                .copied()
+                .fold(1.0, f64::min)
+        };
+        assert!(smallest(0) < 0.5 * smallest(1));
     }
 }

@@ -23,6 +23,7 @@ pub mod flow;
 pub mod mesh;
 
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 
 use crate::error::{BogieError, Result};
 use crate::integrate::State;
@@ -32,6 +33,13 @@ use crate::params::check;
 use floquet::Multipliers;
 use flow::{uniform, Flow, Tangents};
 use mesh::{equidistribute, MeshOptions};
+
+/// The largest miss of the trivial multiplier from 1 that [`Shooting::refined`] leaves (a
+/// quarter of the 1e-6 held for every orbit).
+pub const TRIVIAL_TARGET: f64 = 2.5e-7;
+
+/// The most halvings of the steps by [`Shooting::refined`].
+pub const REFINEMENTS: usize = 2;
 
 /// A Newton step that stops shrinking while below this many times the tolerance ends the
 /// iterations as converged (a grazing contact, [`Shooting::solve`]).
@@ -210,6 +218,15 @@ pub fn state_scales(starts: &[State]) -> (f64, f64) {
     (pos.max(f64::MIN_POSITIVE), vel.max(f64::MIN_POSITIVE))
 }
 
+/// `run(j)` for the segments `j = 0..m`, in parallel where `m > 1` (each segment's flow is
+/// computed alone, so the results do not depend on the threads), in order.
+fn each_segment<T: Send>(m: usize, run: impl Fn(usize) -> Result<T> + Sync) -> Result<Vec<T>> {
+    if m == 1 {
+        return Ok(vec![run(0)?]);
+    }
+    (0..m).into_par_iter().map(&run).collect()
+}
+
 /// The scales of the unknowns `u` (`m` segments): the orbit's largest displacement or
 /// velocity for each state component, the period, the speed.
 fn unknown_scales(u: &[f64], m: usize) -> Vec<f64> {
@@ -360,8 +377,8 @@ impl<'a> Shooting<'a> {
         let flow = Flow::new(self.model, v);
         let mut g = vec![0.0; 8 * m];
         let mut peaks = [0.0_f64; 4];
-        for j in 0..m {
-            let end = flow.run(&starts[j], period, self.segment(j))?;
+        let ends = each_segment(m, |j| flow.run(&starts[j], period, self.segment(j)))?;
+        for (j, end) in ends.into_iter().enumerate() {
             let next = &starts[(j + 1) % m];
             for i in 0..8 {
                 g[8 * j + i] = end.state[i] - next[i];
@@ -386,9 +403,10 @@ impl<'a> Shooting<'a> {
         let mut tangents = Vec::with_capacity(m);
         let mut peaks = [0.0_f64; 4];
         let mut states = Vec::with_capacity(m);
-        for j in 0..m {
-            let (end, z, path) =
-                flow.run_with_tangents_and_states(&starts[j], period, self.segment(j))?;
+        let runs = each_segment(m, |j| {
+            flow.run_with_tangents_and_states(&starts[j], period, self.segment(j))
+        })?;
+        for (j, (end, z, path)) in runs.into_iter().enumerate() {
             states.push(path);
             let k = (j + 1) % m;
             for i in 0..8 {
@@ -643,6 +661,39 @@ impl<'a> Shooting<'a> {
         })
     }
 
+    /// `orbit`, solved with `closing` on this problem's mesh, or where its trivial
+    /// multiplier misses 1 by more than [`TRIVIAL_TARGET`], the orbit solved again on the
+    /// mesh of halved steps (up to [`REFINEMENTS`] times, while the miss shrinks and the
+    /// steps stay within `max_steps`).
+    ///
+    /// The trivial multiplier's miss measures the error of the monodromy matrix. Kinks of
+    /// the right-hand side's derivatives that no step is cut at (Polach's spin switch, the
+    /// joins of SHE's saturation) cost the variational equations more accuracy than the
+    /// states, whose local errors set the mesh: there the miss can exceed the states' error.
+    pub fn refined(
+        &self,
+        orbit: Orbit,
+        closing: &Closing,
+        check: &dyn Fn() -> Result<()>,
+    ) -> Result<Orbit> {
+        let miss = |o: &Orbit| (o.multipliers.trivial - 1.0).norm();
+        let mut best = orbit;
+        for _ in 0..REFINEMENTS {
+            if miss(&best) <= TRIVIAL_TARGET || 2 * best.mesh.len() > self.opts.max_steps {
+                break;
+            }
+            let halved: Vec<f64> = best.mesh.iter().flat_map(|h| [0.5 * h, 0.5 * h]).collect();
+            let finer = self.with_mesh(halved);
+            let u = finer.unknowns_from(&best.state0(), best.period, best.speed)?;
+            match finer.solve(&u, closing, Some(&best.jacobian), check) {
+                Ok(o) if miss(&o) < miss(&best) => best = o,
+                Err(BogieError::Interrupted) => return Err(BogieError::Interrupted),
+                _ => break,
+            }
+        }
+        Ok(best)
+    }
+
     /// Unknowns for a start state `x0` on the section and a period: the segments' starts
     /// from the flow.
     pub fn unknowns_from(&self, x0: &State, period: f64, v: f64) -> Result<Vec<f64>> {
@@ -720,5 +771,6 @@ pub fn periodic_orbit(
     // Once more on the mesh adapted to the orbit.
     let adapted = shooting.with_mesh(shooting.adapted_mesh(&first)?);
     let u1 = adapted.unknowns_from(&first.state0(), first.period, v)?;
-    adapted.solve(&u1, &Closing::Speed(v), Some(&first.jacobian), check)
+    let orbit = adapted.solve(&u1, &Closing::Speed(v), Some(&first.jacobian), check)?;
+    adapted.refined(orbit, &Closing::Speed(v), check)
 }
