@@ -9,7 +9,6 @@
 //! with `X_0[0]` fixed and the speed free, [`Closing::Amplitude`]), on the root of
 //! `peak_w(a) - edge`.
 
-use super::CORNER_STEP;
 use crate::error::{BogieError, Result};
 use crate::nonlinear::NonlinearModel;
 use crate::orbit::{Closing, Orbit, Shooting};
@@ -27,6 +26,11 @@ pub fn flange_edge(model: &NonlinearModel) -> Option<f64> {
     (p.flange_stiffness > 0.0 && p.flange_clearance > 0.0)
         .then(|| p.flange_clearance - 0.5 * model.flange_width())
 }
+
+/// The step (weighted norm) below which a sharp turn of the secant is taken as a corner of
+/// the branch: where an orbit starts to graze the exact dead band of the flange the branch
+/// has a corner (its derivative jumps), which no step is small enough to round off.
+pub const CORNER_STEP: f64 = 1e-3;
 
 /// A step aimed at a graze goes this many times the estimated distance...
 const OVERSHOOT: f64 = 1.25;

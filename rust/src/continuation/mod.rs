@@ -45,13 +45,9 @@ use crate::hopf::stability_analysis;
 use crate::integrate::State;
 use crate::nonlinear::NonlinearModel;
 use crate::orbit::{Closing, Orbit, OrbitOptions, Shooting};
+use graze::CORNER_STEP;
 pub use special::{SpecialKind, SpecialPoint};
 pub use start::HopfType;
-
-/// The step (weighted norm) below which a sharp turn of the secant is taken as a corner of
-/// the branch: where an orbit starts to graze the exact dead band of the flange the branch
-/// has a corner (its derivative jumps), which no step is small enough to round off.
-pub(crate) const CORNER_STEP: f64 = 1e-3;
 
 /// The correction (distance of the corrected point from the predicted one) aimed at, as a
 /// fraction of the step.
