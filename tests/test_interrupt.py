@@ -40,11 +40,13 @@ def test_ctrl_c_stops_a_long_simulation_within_half_a_second(tmp_path: Path, opt
     assert elapsed < STOP_WITHIN, f"took {elapsed:.2f} s to stop"
 
 
-#: The loops of nonlinear hunting, each lasting several seconds: a continuation (its Newton
-#: solves check between iterations), a sweep of many small steps and a slow ramp (checked
-#: between runs and between the 10 s pieces of a deceleration).
+#: The loops of nonlinear hunting, each lasting several seconds: a continuation in small
+#: steps (its Newton solves check between iterations), a sweep of many small steps and a
+#: slow ramp (checked between runs and between the 10 s pieces of a deceleration).
 LOOPS = {
-    "continuation": "br.bifurcation_diagram(p, (30.0, 120.0))",
+    "continuation": (
+        "br.bifurcation_diagram(p, (30.0, 120.0), ds=0.02, ds_max=0.02, max_points=4000)"
+    ),
     "sweep": "br.nonlinear_critical_speed(p, method='sweep', step=0.01)",
     "ramp": "br.nonlinear_critical_speed(p, method='ramp', max_halvings=14, tol=1e-6)",
 }

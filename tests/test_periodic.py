@@ -122,13 +122,14 @@ def test_the_default_bogie_hunts_on_its_flange_from_the_critical_speed(diagram):
 
 def test_an_orbit_whose_monodromy_needs_more_steps_than_its_states_gets_them():
     # Just past the front wheelset's flange contact of the soft bogie, the mesh that the
-    # states' local errors ask for (1450 steps) leaves the trivial multiplier 4.2e-7 from 1;
-    # the orbit is solved again on halved steps until it is within 2.5e-7. Capped at 1600
-    # steps (no halving) it keeps the miss, and it is the same orbit.
+    # states' local errors ask for at local_tol 1e-12 (1450 steps) leaves the trivial
+    # multiplier 4.2e-7 from 1; the orbit is solved again on halved steps until it is
+    # within 2.5e4 local_tol = 2.5e-8. Capped at 1600 steps (no halving) it keeps the miss,
+    # and it is the same orbit.
     soft = FLANGED.replace(k_y=1e5)
-    orbit = br.periodic_orbit(soft, 68.6456, **MODEL)
-    assert abs(orbit.trivial_multiplier - 1.0) <= 2.5e-7
-    coarse = br.periodic_orbit(soft, 68.6456, max_steps=1600, **MODEL)
+    orbit = br.periodic_orbit(soft, 68.6456, local_tol=1e-12, **MODEL)
+    assert abs(orbit.trivial_multiplier - 1.0) <= 2.5e-8
+    coarse = br.periodic_orbit(soft, 68.6456, local_tol=1e-12, max_steps=1600, **MODEL)
     assert coarse.steps < orbit.steps and abs(coarse.trivial_multiplier - 1.0) > 2.5e-7
     assert abs(coarse.period - orbit.period) <= 1e-7 * orbit.period
     assert abs(coarse.amplitude["y_f"] - orbit.amplitude["y_f"]) <= 1e-6 * orbit.amplitude["y_f"]
@@ -318,14 +319,18 @@ def test_a_branch_through_a_simulated_orbit_is_the_hopf_branch():
     assert d.branches == 2 and d.hopf_types == ("supercritical", "")
     hopf = d.branch == 0
     seeded = d.branch == 1
-    # Followed down and up from 75 m/s: the same cycles as the branch from the Hopf point
-    # (to the error of interpolating between the two branches' points), down to the
-    # straight running: its smallest cycle lies on the Hopf branch too.
+    # Followed down and up from 75 m/s: the same cycles as the branch from the Hopf point,
+    # down to the straight running. A seeded point's cycle, solved again at its speed from
+    # the nearest point of the Hopf branch, is the seeded one; and its smallest cycle lies
+    # on the Hopf branch too.
+    rows = np.flatnonzero(seeded)
+    hopf_rows = np.flatnonzero(hopf)
     for v in (62.0, 70.5, 78.0):
-        a = np.interp(v, d.speed[hopf][3:], d.amplitude[hopf][3:, 1])
-        order = np.argsort(d.speed[seeded])
-        b = np.interp(v, d.speed[seeded][order], d.amplitude[seeded][order, 1])
-        assert abs(a - b) <= 2e-3 * a, (v, a, b)
+        i = int(rows[np.argmin(np.abs(d.speed[rows] - v))])
+        j = int(hopf_rows[np.argmin(np.abs(d.speed[hopf_rows] - d.speed[i]))])
+        again = br.periodic_orbit(FLANGED, float(d.speed[i]), d.state0[j], d.period[j], **MODEL)
+        a, b = again.amplitude["y_r"], d.amplitude[i, 1]
+        assert abs(a - b) <= 1e-6 * a, (d.speed[i], a, b)
     low = int(np.argmin(d.speed[seeded]))
     a_low, v_low = d.amplitude[seeded][low, 0], d.speed[seeded][low]
     assert a_low < 2e-4  # m: followed down to the Hopf point's small cycles

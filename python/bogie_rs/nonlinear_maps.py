@@ -39,13 +39,13 @@ MAP_CONTINUATION: dict[str, Any] = {
     "start_amplitude": 1e-6,
     "ds": 0.05,
     "ds_min": 1e-6,
-    "ds_max": 2.0,
+    "ds_max": 4.0,
     "max_points": 400,
     "max_lateral": 0.05,
 }
 """The continuation options of a nonlinear map: coarser orbits than those of
 :func:`bogie_rs.bifurcation_diagram` (32 first steps a period instead of 256, at most 512
-on the adapted mesh instead of 8192, local error 1e-6 instead of 1e-12, Newton tolerance
+on the adapted mesh instead of 8192, local error 1e-6 instead of 1e-11, Newton tolerance
 1e-7 instead of 1e-10; the continuation's own options are the diagram's), over ten times
 faster. On the default bogie with Kalker's contact and SHE's law they moved V_nl by at
 most 4.2e-4 m/s from the diagram's defaults at the ten points measured (k_y 5e4 to 1e6

@@ -51,7 +51,7 @@ pub use start::HopfType;
 
 /// The correction (distance of the corrected point from the predicted one) aimed at, as a
 /// fraction of the step.
-const CORRECTION_TARGET: f64 = 0.05;
+const CORRECTION_TARGET: f64 = 0.15;
 
 /// A fold must turn the speed by more than this many times the solver's tolerance on both
 /// sides.
@@ -86,7 +86,7 @@ impl Default for ContinuationOptions {
             start_amplitude: 1e-6,
             ds: 0.05,
             ds_min: 1e-6,
-            ds_max: 2.0,
+            ds_max: 4.0,
             max_points: 400,
             max_lateral: 0.05,
         }

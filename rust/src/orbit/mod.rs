@@ -34,9 +34,10 @@ use floquet::Multipliers;
 use flow::{uniform, Flow, Tangents};
 use mesh::{equidistribute, MeshOptions};
 
-/// The largest miss of the trivial multiplier from 1 that [`Shooting::refined`] leaves (a
-/// quarter of the 1e-6 held for every orbit).
-pub const TRIVIAL_TARGET: f64 = 2.5e-7;
+/// The largest miss of the trivial multiplier from 1 that [`Shooting::refined`] leaves, in
+/// units of `local_tol`: 2.5e-7 at the default 1e-11, a quarter of the 1e-6 every orbit is
+/// held to (coarser orbits, such as a map's, are held to proportionally less).
+pub const TRIVIAL_PER_LOCAL_TOL: f64 = 2.5e4;
 
 /// The most halvings of the steps by [`Shooting::refined`].
 pub const REFINEMENTS: usize = 2;
@@ -70,7 +71,7 @@ impl Default for OrbitOptions {
         OrbitOptions {
             steps: 256,
             max_steps: 8192,
-            local_tol: 1e-12,
+            local_tol: 1e-11,
             segments: 1,
             tol: 1e-10,
             max_iterations: 30,
@@ -662,7 +663,8 @@ impl<'a> Shooting<'a> {
     }
 
     /// `orbit`, solved with `closing` on this problem's mesh, or where its trivial
-    /// multiplier misses 1 by more than [`TRIVIAL_TARGET`], the orbit solved again on the
+    /// multiplier misses 1 by more than [`TRIVIAL_PER_LOCAL_TOL`] times `local_tol`, the
+    /// orbit solved again on the
     /// mesh of halved steps (up to [`REFINEMENTS`] times, while the miss shrinks and the
     /// steps stay within `max_steps`).
     ///
@@ -677,9 +679,10 @@ impl<'a> Shooting<'a> {
         check: &dyn Fn() -> Result<()>,
     ) -> Result<Orbit> {
         let miss = |o: &Orbit| (o.multipliers.trivial - 1.0).norm();
+        let target = TRIVIAL_PER_LOCAL_TOL * self.opts.local_tol;
         let mut best = orbit;
         for _ in 0..REFINEMENTS {
-            if miss(&best) <= TRIVIAL_TARGET || 2 * best.mesh.len() > self.opts.max_steps {
+            if miss(&best) <= target || 2 * best.mesh.len() > self.opts.max_steps {
                 break;
             }
             let halved: Vec<f64> = best.mesh.iter().flat_map(|h| [0.5 * h, 0.5 * h]).collect();
