@@ -339,3 +339,13 @@ def test_a_branch_through_a_simulated_orbit_is_the_hopf_branch():
     assert abs(v_low - v_hopf) <= 1e-6 * v_hopf
     with pytest.raises(ValueError, match=r"start_speeds\[0\] = 50\.0 is invalid"):
         br.bifurcation_diagram(FLANGED, (55.0, 80.0), start_speeds=[50.0])
+
+
+def test_an_orbit_whose_trivial_multiplier_misses_by_more_than_1e_6_warns():
+    # Polach's spin switch is a kink no step is cut at: the orbit's monodromy matrix stays
+    # 1e-5 off, which the result says; SHE's orbit on the same bogie does not warn.
+    with pytest.warns(br.TrivialMultiplierWarning, match=r"1 of 1 orbits .* V = 62\.0000"):
+        orbit = br.periodic_orbit(FLANGED, 62.0, contact="kalker", creep_law="polach")
+    assert abs(orbit.trivial_multiplier - 1.0) > 1e-6
+    orbit = br.periodic_orbit(FLANGED, 62.0, **MODEL)  # warnings are errors in the suite
+    assert abs(orbit.trivial_multiplier - 1.0) <= 1e-6

@@ -34,6 +34,7 @@ from .errors import (
     InternalError,
     NonFiniteError,
     NumericalError,
+    TrivialMultiplierWarning,
 )
 from .flange import flange_force
 from .linear_stability import (
@@ -128,6 +129,7 @@ __all__ = [
     "StabilityAnalysis",
     "StabilityMap",
     "SystemMatrices",
+    "TrivialMultiplierWarning",
     "__version__",
     "bifurcation_diagram",
     "compare_models",

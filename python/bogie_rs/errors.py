@@ -13,16 +13,20 @@ matrix, a blown-up search) both are ``None``.
 
 :class:`FlangeClearanceWarning` tells that a response without a flange took a wheelset
 beyond the flange clearance, where the model no longer describes a wheelset on a rail.
+:class:`TrivialMultiplierWarning` tells that a periodic orbit's monodromy matrix is less
+accurate than the 1e-6 its trivial multiplier is held to.
 """
 
 from ._core import ConvergenceError, InternalError, NonFiniteError, NumericalError
 
 __all__ = [
+    "TRIVIAL_LIMIT",
     "ConvergenceError",
     "FlangeClearanceWarning",
     "InternalError",
     "NonFiniteError",
     "NumericalError",
+    "TrivialMultiplierWarning",
 ]
 
 # The class is the core's (every Rust error maps to it); the attributes of a time
@@ -39,3 +43,19 @@ class FlangeClearanceWarning(UserWarning):
     the first wheelset to pass, the time and the clearance; set ``flange_stiffness``
     (e.g. 1.46e7 N/m) for the flange contact, or silence it with ``warnings.filterwarnings
     ("ignore", category=bogie_rs.FlangeClearanceWarning)``."""
+
+
+class TrivialMultiplierWarning(UserWarning):
+    """A periodic orbit (of :func:`bogie_rs.periodic_orbit` or a point of
+    :func:`bogie_rs.bifurcation_diagram`) whose trivial Floquet multiplier misses 1 by more
+    than ``TRIVIAL_LIMIT`` (1e-6), after the solver's own refinement (halved steps, twice):
+    its monodromy matrix is off by about that much, and so is every multiplier, which
+    decides the stability only where it lies further than that from the unit circle. The
+    orbit itself (its states and period) is accurate to the mesh's local errors. Polach's
+    law (whose spin term switches with a kink that no step is cut at) is where this
+    happens; a finer ``local_tol`` or more ``max_steps`` moves the miss down slowly."""
+
+
+TRIVIAL_LIMIT = 1e-6
+"""The miss of a trivial multiplier from 1 beyond which :class:`TrivialMultiplierWarning`
+is raised."""

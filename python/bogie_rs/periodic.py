@@ -22,6 +22,7 @@ creep law and the exact dead band of the flange (``flange_width=0``; the flange 
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -35,7 +36,7 @@ from ._hunting_args import (
     speed_range,
 )
 from .creep_law import CreepLaw
-from .errors import NonFiniteError
+from .errors import TRIVIAL_LIMIT, NonFiniteError, TrivialMultiplierWarning
 from .linear_stability import critical_speed
 from .params import BogieParams
 from .results.bifurcation import BifurcationDiagram, NonlinearCriticalSpeed, PeriodicOrbit
@@ -206,7 +207,7 @@ def periodic_orbit(
     d = _core.periodic_orbit(
         p.to_array(), spec, width, v, np.ascontiguousarray(state), float(estimate), opts
     )
-    return PeriodicOrbit.from_core(
+    orbit = PeriodicOrbit.from_core(
         d,
         params=p,
         contact=spec[0],
@@ -215,6 +216,24 @@ def periodic_orbit(
         creep_law=law,
         flange_width=width,
     )
+    _warn_of_misses(np.array([orbit.trivial_multiplier]), np.array([orbit.speed]))
+    return orbit
+
+
+def _warn_of_misses(trivial: np.ndarray, speed: np.ndarray) -> None:
+    """Warns (:class:`TrivialMultiplierWarning`) where trivial multipliers miss 1 by more
+    than ``TRIVIAL_LIMIT``, naming the largest miss and its speed."""
+    miss = np.abs(np.asarray(trivial) - 1.0)
+    bad = miss > TRIVIAL_LIMIT
+    if np.any(bad):
+        k = int(np.argmax(miss))
+        warnings.warn(
+            f"{int(np.sum(bad))} of {miss.size} orbits have a trivial multiplier more than "
+            f"{TRIVIAL_LIMIT:g} from 1 (the largest miss {miss[k]:.2e}, at V = {speed[k]:.4f} "
+            "m/s): their Floquet multipliers are uncertain to about that",
+            TrivialMultiplierWarning,
+            stacklevel=3,
+        )
 
 
 def bifurcation_diagram(
@@ -321,7 +340,7 @@ def bifurcation_diagram(
         (opts, *continuation_options(start_amplitude, ds, ds_min, ds_max, max_points, max_lateral)),
         seeds,
     )
-    return BifurcationDiagram.from_core(
+    diagram = BifurcationDiagram.from_core(
         d,
         params=p,
         contact=spec[0],
@@ -330,6 +349,8 @@ def bifurcation_diagram(
         creep_law=law,
         flange_width=width,
     )
+    _warn_of_misses(diagram.trivial, diagram.speed)
+    return diagram
 
 
 def nonlinear_critical_speed(
