@@ -35,6 +35,24 @@ def _scales(x: np.ndarray) -> np.ndarray:
     return np.array([pos] * 4 + [vel] * 4)
 
 
+def _one_period(diagram: br.BifurcationDiagram, i: int):
+    """Row ``i``'s orbit over one period by the NumPy reference's right-hand side (Kalker,
+    SHE, the dead band) and SciPy's DOP853 at rtol 1e-12, with dense output."""
+    model = ref.HuntingModel(contact="kalker", creep_law="she", flange_width=0.0)
+    v, x0 = float(diagram.speed[i]), diagram.state0[i]
+    run = solve_ivp(
+        lambda _t, x: ref.rhs(FLANGED, v, x, model),
+        (0.0, float(diagram.period[i])),
+        x0,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14 * float(np.max(np.abs(x0))),
+        dense_output=True,
+    )
+    assert run.success, run.message
+    return run
+
+
 def test_every_orbit_has_its_trivial_multiplier_within_1e_6_of_one(diagram):
     assert len(diagram) > 20
     assert np.max(np.abs(diagram.trivial - 1.0)) <= 1e-6
@@ -43,18 +61,9 @@ def test_every_orbit_has_its_trivial_multiplier_within_1e_6_of_one(diagram):
 def test_orbits_close_under_the_numpy_reference(diagram):
     # Small, before the flange, on the rear flange, on both flanges.
     rows = [3, int(np.argmax(diagram.amplitude[:, 1] > 5e-3)), len(diagram) // 2, len(diagram) - 1]
-    model = ref.HuntingModel(contact="kalker", creep_law="she", flange_width=0.0)
     for i in rows:
-        v, period, x0 = diagram.speed[i], diagram.period[i], diagram.state0[i]
-        run = solve_ivp(
-            lambda _t, x, v=v: ref.rhs(FLANGED, v, x, model),
-            (0.0, period),
-            x0,
-            method="DOP853",
-            rtol=1e-12,
-            atol=1e-14 * float(np.max(np.abs(x0))),
-        )
-        assert run.success, run.message
+        v, x0 = diagram.speed[i], diagram.state0[i]
+        run = _one_period(diagram, i)
         gap = np.max(np.abs(run.y[:, -1] - x0) / _scales(x0))
         assert gap <= 1e-6, f"row {i}, V = {v} m/s: x(T) - x0 is {gap:.2e} of the orbit"
 
@@ -62,7 +71,6 @@ def test_orbits_close_under_the_numpy_reference(diagram):
 def test_each_flange_contact_is_an_orbit_that_grazes_the_flange(diagram):
     # The point of a contact is located on the branch: its orbit, integrated by the NumPy
     # reference with SciPy's dense output, reaches the clearance with one wheelset.
-    model = ref.HuntingModel(contact="kalker", creep_law="she", flange_width=0.0)
     clearance = FLANGED.flange_clearance
     contacts = [s for s in diagram.special_points if s.kind == "flange_contact"]
     assert len(contacts) == 2
@@ -70,17 +78,8 @@ def test_each_flange_contact_is_an_orbit_that_grazes_the_flange(diagram):
         (rows,) = np.nonzero(np.abs(diagram.speed - s.speed) <= 1e-9 * s.speed)
         assert len(rows) == 1, f"no point at the contact at {s.speed} m/s"
         i = int(rows[0])
-        v, period, x0 = diagram.speed[i], diagram.period[i], diagram.state0[i]
-        run = solve_ivp(
-            lambda _t, x, v=v: ref.rhs(FLANGED, v, x, model),
-            (0.0, period),
-            x0,
-            method="DOP853",
-            rtol=1e-12,
-            atol=1e-14 * float(np.max(np.abs(x0))),
-            dense_output=True,
-        )
-        t = np.linspace(0.0, period, 20001)
+        run = _one_period(diagram, i)
+        t = np.linspace(0.0, diagram.period[i], 20001)
         y = np.abs(run.sol(t)[:2])
         # A 20001-point grid finds the peak to (pi / 20000)^2 / 2 = 1.2e-8 of it.
         peaks = y.max(axis=1)

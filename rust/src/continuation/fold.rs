@@ -3,7 +3,7 @@
 //!
 //! Near a fold the speed is not a parameter of the branch but the amplitude `a = X_0[0]`
 //! (the front wheelset's displacement at the section `y_f' = 0`) is: the orbits with
-//! `X_0[0] = a` fixed and the speed free ([`Closing::Amplitude`]) give `V(a)`, and its
+//! `X_0[0] = a` fixed and the speed free ([`crate::orbit::Closing::Amplitude`]) give `V(a)`, and its
 //! slope follows from the derivatives at the orbit: differentiating the shooting equations
 //! `G(X, T, V) = 0`, the phase condition and `X_0[0] = a` along `a` gives one bordered
 //! linear system whose speed component is `dV/da`. The fold is the root of `dV/da`,
@@ -19,10 +19,11 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::bracket::{illinois, Root};
 use crate::error::{BogieError, Result};
 use crate::nonlinear::NonlinearModel;
 use crate::orbit::flow::Flow;
-use crate::orbit::{Closing, Orbit, OrbitOptions, Shooting};
+use crate::orbit::{Orbit, OrbitOptions, Shooting};
 use crate::params::{BogieParams, N_PARAMS};
 
 /// Cap on the Illinois iterations of a fold.
@@ -70,62 +71,15 @@ pub fn refine_fold(
     right: &Orbit,
     check: &dyn Fn() -> Result<()>,
 ) -> Result<Orbit> {
-    let (mut a0, mut s0) = (left.state0()[0], speed_slope(left)?);
-    let (mut a1, mut s1) = (right.state0()[0], speed_slope(right)?);
-    if s0 * s1 > 0.0 {
-        return Err(BogieError::argument(
-            "fold",
-            format!("slopes dV/da {s0:e} and {s1:e} of one sign"),
-            "two orbits on either side of a fold",
-        ));
-    }
-    let (u0, u1) = (left.unknowns(), right.unknowns());
-    let mut best = if s0.abs() < s1.abs() {
-        left.clone()
-    } else {
-        right.clone()
+    let root = Root {
+        what: "fold",
+        value: &speed_slope,
+        done: &|orbit, slope, before| {
+            slope == 0.0 || (orbit.speed - before.speed).abs() <= 1e-14 * orbit.speed
+        },
+        max_iterations: MAX_FOLD_ITERATIONS,
     };
-    let mut kept = 0i8;
-    for _ in 0..MAX_FOLD_ITERATIONS {
-        check()?;
-        if (a1 - a0).abs() <= 1e-12 * a0.abs().max(a1.abs()) {
-            break;
-        }
-        let a = if s1 != s0 {
-            (a0 * s1 - a1 * s0) / (s1 - s0)
-        } else {
-            0.5 * (a0 + a1)
-        };
-        let a = if (a - a0) * (a - a1) < 0.0 {
-            a
-        } else {
-            0.5 * (a0 + a1)
-        };
-        // The guess: the end orbits' unknowns interpolated in the amplitude.
-        let t = (a - left.state0()[0]) / (right.state0()[0] - left.state0()[0]);
-        let guess: Vec<f64> = u0.iter().zip(&u1).map(|(x, y)| x + t * (y - x)).collect();
-        let orbit = shooting.solve(&guess, &Closing::Amplitude(a), Some(&best.jacobian), check)?;
-        let s = speed_slope(&orbit)?;
-        let done = s == 0.0 || (orbit.speed - best.speed).abs() <= 1e-14 * orbit.speed;
-        if (s > 0.0) == (s0 > 0.0) {
-            (a0, s0) = (a, s);
-            if kept == -1 {
-                s1 *= 0.5;
-            }
-            kept = -1;
-        } else {
-            (a1, s1) = (a, s);
-            if kept == 1 {
-                s0 *= 0.5;
-            }
-            kept = 1;
-        }
-        best = orbit;
-        if done {
-            break;
-        }
-    }
-    Ok(best)
+    illinois(shooting, left, right, &root, check)
 }
 
 /// How a fold's speed is defined.
@@ -142,7 +96,7 @@ pub enum FoldKind {
 const GRAZING: f64 = 1e-4;
 
 /// The kind of the fold `orbit` of `model`: grazing where a wheelset's peak `|y|` is the
-/// flange clearance to [`GRAZING`] (the corner of the branch at the start of a flange
+/// flange clearance to `GRAZING` (1e-4) (the corner of the branch at the start of a flange
 /// contact), else smooth.
 pub fn fold_kind(model: &NonlinearModel, orbit: &Orbit) -> FoldKind {
     let p = model.params();

@@ -5,13 +5,13 @@
 //! The branch has a corner there (its slope changes as the flange begins to act), so a
 //! diagram point at the graze itself keeps the corner in the diagram and gives the
 //! contact's speed to the solver's tolerance instead of by interpolation between points.
-//! The orbit is found by the Illinois method on the amplitude `a = X_0[0]` (the orbits
-//! with `X_0[0]` fixed and the speed free, [`Closing::Amplitude`]), on the root of
-//! `peak_w(a) - edge`.
+//! The orbit is found by the Illinois method on the amplitude `a = X_0[0]`
+//! ([`super::bracket`]), on the root of `peak_w(a) - edge`.
 
-use crate::error::{BogieError, Result};
+use super::bracket::{illinois, Root};
+use crate::error::Result;
 use crate::nonlinear::NonlinearModel;
-use crate::orbit::{Closing, Orbit, Shooting};
+use crate::orbit::{Orbit, Shooting};
 
 /// Cap on the Illinois iterations of a graze.
 const MAX_ITERATIONS: usize = 30;
@@ -84,57 +84,11 @@ pub fn locate_graze(
     edge: f64,
     check: &dyn Fn() -> Result<()>,
 ) -> Result<Orbit> {
-    let (mut x0, mut f0) = (a.state0()[0], a.peaks[w] - edge);
-    let (mut x1, mut f1) = (b.state0()[0], b.peaks[w] - edge);
-    if f0 * f1 >= 0.0 || x0 == x1 {
-        return Err(BogieError::argument(
-            "graze",
-            format!(
-                "peaks {} and {} m about the edge {edge} m",
-                a.peaks[w], b.peaks[w]
-            ),
-            "two orbits on either side of the flange's edge, at different amplitudes",
-        ));
-    }
-    let (ua, ub) = (a.unknowns(), b.unknowns());
-    let (xa, xb) = (x0, x1);
-    let mut best: Option<Orbit> = None;
-    let mut kept = 0i8;
-    for _ in 0..MAX_ITERATIONS {
-        check()?;
-        let x = (x0 * f1 - x1 * f0) / (f1 - f0);
-        let x = if (x - x0) * (x - x1) < 0.0 {
-            x
-        } else {
-            0.5 * (x0 + x1)
-        };
-        // The guess: the end orbits' unknowns interpolated in the amplitude.
-        let t = (x - xa) / (xb - xa);
-        let guess: Vec<f64> = ua.iter().zip(&ub).map(|(p, q)| p + t * (q - p)).collect();
-        let near = best.as_ref().map_or(&a.jacobian, |o| &o.jacobian);
-        let orbit = shooting.solve(&guess, &Closing::Amplitude(x), Some(near), check)?;
-        let f = orbit.peaks[w] - edge;
-        let done = f.abs() <= PEAK_TOL * edge || (x1 - x0).abs() <= 1e-12 * x.abs();
-        if (f > 0.0) == (f0 > 0.0) {
-            (x0, f0) = (x, f);
-            if kept == -1 {
-                f1 *= 0.5;
-            }
-            kept = -1;
-        } else {
-            (x1, f1) = (x, f);
-            if kept == 1 {
-                f0 *= 0.5;
-            }
-            kept = 1;
-        }
-        best = Some(orbit);
-        if done {
-            break;
-        }
-    }
-    best.ok_or_else(|| BogieError::NoConvergence {
-        what: "the graze of the flange".to_string(),
+    let root = Root {
+        what: "graze",
+        value: &|o| Ok(o.peaks[w] - edge),
+        done: &|_, f, _| f.abs() <= PEAK_TOL * edge,
         max_iterations: MAX_ITERATIONS,
-    })
+    };
+    illinois(shooting, a, b, &root, check)
 }

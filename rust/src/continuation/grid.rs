@@ -3,7 +3,7 @@
 //! At every point of a [`ParamGrid`] the linear critical speed `V_cr` comes first (the
 //! Hopf pencil, [`crate::hopf::critical_speed`], bitwise the linear map's), then the
 //! bifurcation diagram over `(lo V_cr, hi V_cr)` ([`bifurcation_diagram`]) and from it the
-//! nonlinear critical speed `V_nl` ([`Diagram::nonlinear_critical_speed`]), the type of the
+//! nonlinear critical speed `V_nl` ([`super::Diagram::nonlinear_critical_speed`]), the type of the
 //! Hopf bifurcation at `V_cr` and the peak `|y_f|` of the orbit at `V_nl`.
 //!
 //! The points run on worker threads, each point alone from its own parameter set, so the

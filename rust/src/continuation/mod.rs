@@ -30,6 +30,7 @@
 //! passes `max_lateral`, when its amplitude returns below the start amplitude or through
 //! zero (the branch joins the straight running again) or after `max_points` points.
 
+pub mod bracket;
 pub mod fold;
 pub mod graze;
 pub mod grid;

@@ -40,9 +40,8 @@ pub type Tangents = SMatrix<f64, 8, 10>;
 pub struct FlowEnd {
     /// The state after the span.
     pub state: State,
-    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` along the span (step ends and the
-    /// cubic's extrema between them, [`track`]; m, m,
-    /// rad, rad).
+    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` along the span: the step ends and the
+    /// extrema of the cubic through each step's end values and velocities (m, m, rad, rad).
     pub peaks: [f64; 4],
 }
 

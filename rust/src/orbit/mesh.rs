@@ -135,16 +135,20 @@ fn place(mesh: &[f64], density: &[f64], n: usize) -> Vec<f64> {
 mod tests {
     use super::*;
 
+    /// Mesh options of the tests: 16 to 4096 steps, local errors of 1e-12.
+    fn options() -> MeshOptions {
+        MeshOptions {
+            min_steps: 16,
+            max_steps: 4096,
+            local_tol: 1e-12,
+        }
+    }
+
     /// Equal errors keep the mesh's shape; errors concentrated on one step put more steps
     /// there; the total span and the count rules hold.
     #[test]
     fn steps_go_where_the_errors_are() {
-        let opts = MeshOptions {
-            min_steps: 16,
-            max_steps: 4096,
-            local_tol: 1e-12,
-        };
-        let mesh = vec![1.0 / 32.0; 32];
+        let (opts, mesh) = (options(), vec![1.0 / 32.0; 32]);
         let flat = equidistribute(&mesh, &[1e-12; 32], &opts, 4);
         assert_eq!(flat.len() % 4, 0);
         let sum: f64 = flat.iter().sum();
@@ -176,12 +180,7 @@ mod tests {
     /// spans (the segments' ends) where they were, with as many steps each.
     #[test]
     fn segments_keep_their_spans() {
-        let opts = MeshOptions {
-            min_steps: 16,
-            max_steps: 4096,
-            local_tol: 1e-12,
-        };
-        let mesh = vec![1.0 / 32.0; 32];
+        let (opts, mesh) = (options(), vec![1.0 / 32.0; 32]);
         let mut errors = vec![1e-12; 32];
         errors[3] = 1e-7;
         let out = equidistribute(&mesh, &errors, &opts, 4);

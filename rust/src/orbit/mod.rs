@@ -15,7 +15,7 @@
 //!   amplitude `X_0[0]`, or the pseudo-arclength condition of a continuation step.
 //!
 //! Newton's method uses the exact derivatives of the discrete map (the variational
-//! equations of [`flow::flow_with_tangents`]); its monodromy matrix
+//! equations of [`flow::Flow::run_with_tangents`]); its monodromy matrix
 //! `M = Phi_{m-1} ... Phi_0` gives the Floquet multipliers ([`floquet`]).
 
 pub mod floquet;
@@ -155,9 +155,8 @@ pub struct Orbit {
     pub period: f64,
     /// The start states of the segments (the first is the orbit's state at `t = 0`).
     pub starts: Vec<State>,
-    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` over the orbit (its steps' ends and the
-    /// cubic extrema between them; m, m, rad,
-    /// rad).
+    /// The largest `|y_f|, |y_r|, |psi_f|, |psi_r|` over the orbit: its steps' ends and the
+    /// extrema of the cubic through each step's end values and velocities (m, m, rad, rad).
     pub peaks: [f64; 4],
     /// The monodromy matrix.
     pub monodromy: Mat8,
