@@ -129,7 +129,9 @@ def periodic_orbit(
     method, the derivatives from the variational equations; the phase condition puts the
     orbit's start where ``y_f' = 0``. The orbit is solved on a uniform mesh of ``steps``
     steps, then again on a mesh adapted to it (at most ``max_steps`` steps, each aiming at
-    the local error ``local_tol``; docs/nonlinear.md, "Discretisation").
+    the local error ``local_tol``; docs/nonlinear.md, "Discretisation"), and on halved
+    steps (up to twice) where its trivial multiplier misses 1 by more than
+    ``2.5e4 local_tol``.
 
     Parameters
     ----------
@@ -169,6 +171,12 @@ def periodic_orbit(
         Newton's method did not converge (the message gives the speed and why).
     NonFiniteError
         The orbit left the model's range.
+
+    Warns
+    -----
+    TrivialMultiplierWarning
+        The trivial multiplier still misses 1 by more than 1e-6: the multipliers are
+        uncertain to about that (Polach's law).
     """
     p, spec, law, width = model_args(params, contact, hertz, creepage, creep_law, flange_width)
     v = _checks.positive("V", V, "m/s")
@@ -310,6 +318,11 @@ def bifurcation_diagram(
         Invalid input, or a linear creep law without a flange (no bounded hunting).
     ConvergenceError
         The continuation failed: the message names the step, the speed and the reason.
+
+    Warns
+    -----
+    TrivialMultiplierWarning
+        Orbits whose trivial multiplier misses 1 by more than 1e-6 (Polach's law).
     """
     p, spec, law, width = model_args(params, contact, hertz, creepage, creep_law, flange_width)
     lo, hi = speed_range(p, v_range, spec, law)
