@@ -64,12 +64,16 @@ def test_errors_module_re_exports_the_core_classes() -> None:
     assert bogie_rs.errors.NonFiniteError is br._core.NonFiniteError
     assert bogie_rs.errors.InternalError is br._core.InternalError
     assert set(bogie_rs.errors.__all__) == {
+        "TRIVIAL_LIMIT",
         "ConvergenceError",
         "FlangeClearanceWarning",
         "InternalError",
         "NonFiniteError",
         "NumericalError",
+        "TrivialMultiplierWarning",
     }
+    assert issubclass(br.TrivialMultiplierWarning, UserWarning)
+    assert bogie_rs.errors.TrivialMultiplierWarning is br.TrivialMultiplierWarning
 
 
 def test_non_finite_error_is_catchable_as_runtime_error() -> None:
