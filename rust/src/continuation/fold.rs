@@ -23,7 +23,7 @@ use super::bracket::{illinois, Root};
 use crate::error::{BogieError, Result};
 use crate::nonlinear::NonlinearModel;
 use crate::orbit::flow::Flow;
-use crate::orbit::{Orbit, OrbitOptions, Shooting};
+use crate::orbit::{Closing, Orbit, OrbitOptions, Shooting};
 use crate::params::{BogieParams, N_PARAMS};
 
 /// Cap on the Illinois iterations of a fold.
@@ -39,13 +39,8 @@ const CLEAR_BY: f64 = 1e-5;
 /// The square derivatives `d(G, phase, X_0[0])/d(X, T, V)` of an orbit: the bordered
 /// matrix whose last row fixes the amplitude.
 fn bordered(orbit: &Orbit) -> DMatrix<f64> {
-    let j = &orbit.jacobian;
-    let n = j.nrows();
-    let mut a = DMatrix::zeros(n + 2, n + 2);
-    a.view_mut((0, 0), (n, n + 2)).copy_from(j);
-    a[(n, 4)] = 1.0;
-    a[(n + 1, 0)] = 1.0;
-    a
+    let len = orbit.jacobian.ncols();
+    crate::orbit::bordered(&orbit.jacobian, &Closing::Amplitude(0.0).row(len))
 }
 
 /// `dV/da` of the branch at `orbit`, parameterised by the amplitude `a = X_0[0]`.
@@ -338,15 +333,13 @@ pub fn fold_sensitivities(
             let flow = Flow::new(model, orbit.speed);
             let (_, z) = flow.run_with_tangents(&orbit.starts[j], orbit.period, prefix)?;
             // The bordered system: continuity, phase, graze.
-            let mut a = DMatrix::zeros(n + 2, n + 2);
-            a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
-            a[(n, 4)] = 1.0;
+            let mut row = vec![0.0; n + 2];
             for c in 0..8 {
-                a[(n + 1, 8 * j + c)] = sign * z[(wheelset, c)];
+                row[8 * j + c] = sign * z[(wheelset, c)];
             }
-            a[(n + 1, n)] = sign * z[(wheelset, 8)];
-            a[(n + 1, n + 1)] = sign * z[(wheelset, 9)];
-            let lu = a.lu();
+            row[n] = sign * z[(wheelset, 8)];
+            row[n + 1] = sign * z[(wheelset, 9)];
+            let lu = crate::orbit::bordered(jac, &row).lu();
             let clearance = crate::params::PARAMS
                 .iter()
                 .position(|s| s.name == "flange_clearance")

@@ -45,7 +45,7 @@ use crate::error::{BogieError, Result};
 use crate::hopf::stability_analysis;
 use crate::integrate::State;
 use crate::nonlinear::NonlinearModel;
-use crate::orbit::{Closing, Orbit, OrbitOptions, Shooting};
+use crate::orbit::{bordered, Closing, Orbit, OrbitOptions, Shooting};
 use graze::CORNER_STEP;
 pub use special::{SpecialKind, SpecialPoint};
 pub use start::HopfType;
@@ -287,12 +287,8 @@ fn tangent(jac: &DMatrix<f64>, along: &[f64], w: &[f64]) -> Option<Vec<f64>> {
     if jac.ncols() != n + 2 || along.len() != n + 2 {
         return None;
     }
-    let mut a = DMatrix::zeros(n + 2, n + 2);
-    a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
-    a[(n, 4)] = 1.0; // the phase condition X_0[4] = 0
-    for i in 0..n + 2 {
-        a[(n + 1, i)] = w[i] * w[i] * along[i];
-    }
+    let row: Vec<f64> = (0..n + 2).map(|i| w[i] * w[i] * along[i]).collect();
+    let a = bordered(jac, &row);
     let mut rhs = DVector::zeros(n + 2);
     rhs[n + 1] = 1.0;
     let t: Vec<f64> = a.lu().solve(&rhs)?.iter().copied().collect();
@@ -571,11 +567,10 @@ fn add_branch(
     diagram
         .special
         .extend(special::crossings(&orbits, &fold_rows, first_row, branch));
-    if model.params().flange_stiffness > 0.0 {
-        let threshold = model.params().flange_clearance - 0.5 * model.flange_width();
-        diagram.special.extend(special::flange_contacts(
-            &orbits, threshold, first_row, branch,
-        ));
+    if let Some(edge) = graze::flange_edge(model) {
+        diagram
+            .special
+            .extend(special::flange_contacts(&orbits, edge, first_row, branch));
     }
     diagram.branches.push(BranchInfo {
         linear_speed: start.linear_speed,

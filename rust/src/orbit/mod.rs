@@ -146,6 +146,40 @@ pub enum Closing {
     },
 }
 
+impl Closing {
+    /// The condition's row of the Newton matrix over the `len` unknowns
+    /// `[X_0, ..., X_{m-1}, T, V]`.
+    pub fn row(&self, len: usize) -> Vec<f64> {
+        let mut row = vec![0.0; len];
+        match self {
+            Closing::Speed(_) => row[len - 1] = 1.0,
+            Closing::Amplitude(_) => row[0] = 1.0,
+            Closing::Arclength {
+                direction, weights, ..
+            } => {
+                for i in 0..len {
+                    row[i] = weights[i] * weights[i] * direction[i];
+                }
+            }
+        }
+        row
+    }
+}
+
+/// The square matrix of a shooting problem's equations: the continuity residuals'
+/// derivatives `jac` (8 m x (8 m + 2)), the phase condition `X_0[4] = 0` and the closing
+/// condition's row `row` (8 m + 2).
+pub fn bordered(jac: &DMatrix<f64>, row: &[f64]) -> DMatrix<f64> {
+    let n = jac.nrows();
+    let mut a = DMatrix::zeros(n + 2, n + 2);
+    a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
+    a[(n, 4)] = 1.0;
+    for (i, r) in row.iter().enumerate() {
+        a[(n + 1, i)] = *r;
+    }
+    a
+}
+
 /// A periodic orbit of the discrete map.
 #[derive(Debug, Clone)]
 pub struct Orbit {
@@ -582,38 +616,25 @@ impl<'a> Shooting<'a> {
         iteration: usize,
     ) -> Result<DVector<f64>> {
         let n = 8 * self.opts.segments;
-        let mut a = DMatrix::zeros(n + 2, n + 2);
-        a.view_mut((0, 0), (n, n + 2)).copy_from(jac);
+        let row = closing.row(n + 2);
+        let a = bordered(jac, &row);
         let mut rhs = DVector::zeros(n + 2);
         for i in 0..n {
             rhs[i] = -g[i];
         }
         // The phase condition X_0[4] = 0.
-        a[(n, 4)] = 1.0;
         rhs[n] = -u[4];
-        match closing {
-            Closing::Speed(v) => {
-                a[(n + 1, n + 1)] = 1.0;
-                rhs[n + 1] = v - u[n + 1];
-            }
-            Closing::Amplitude(y) => {
-                a[(n + 1, 0)] = 1.0;
-                rhs[n + 1] = y - u[0];
-            }
-            Closing::Arclength {
-                direction,
-                predicted,
-                weights,
-            } => {
+        rhs[n + 1] = match closing {
+            Closing::Speed(v) => v - u[n + 1],
+            Closing::Amplitude(y) => y - u[0],
+            Closing::Arclength { predicted, .. } => {
                 let mut r = 0.0;
                 for i in 0..n + 2 {
-                    let w = weights[i] * weights[i] * direction[i];
-                    a[(n + 1, i)] = w;
-                    r += w * (u[i] - predicted[i]);
+                    r += row[i] * (u[i] - predicted[i]);
                 }
-                rhs[n + 1] = -r;
+                -r
             }
-        }
+        };
         a.lu().solve(&rhs).ok_or_else(|| BogieError::NoConvergence {
             what: format!(
                 "the periodic orbit near V = {} m/s: the shooting equations are singular at Newton iteration {iteration}",
