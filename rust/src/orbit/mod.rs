@@ -279,9 +279,10 @@ fn unknown_scales(u: &[f64], m: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The largest component of the Newton step `step` at `u` relative to its unknown's scale.
-fn scaled_size(u: &[f64], step: &DVector<f64>, m: usize) -> f64 {
-    unknown_scales(u, m)
+/// The largest component of the Newton step `step` relative to its unknown's scale
+/// (`scales`, [`unknown_scales`]).
+fn scaled_size(step: &DVector<f64>, scales: &[f64]) -> f64 {
+    scales
         .iter()
         .zip(step.iter())
         .map(|(scale, s)| (s / scale).abs())
@@ -539,7 +540,8 @@ impl<'a> Shooting<'a> {
             };
             let j = jac.as_ref().expect("a Jacobian");
             let step = self.newton_step(&u, &g, j, closing, iteration)?;
-            let size = scaled_size(&u, &step, m);
+            let scales = unknown_scales(&u, m);
+            let size = scaled_size(&step, &scales);
             if !size.is_finite() {
                 return Err(BogieError::NonFinite {
                     what: format!(
@@ -550,7 +552,7 @@ impl<'a> Shooting<'a> {
             }
             // A step larger than the orbit itself is cut to its size (a guess far off).
             let damping = if size > 1.0 { 1.0 / size } else { 1.0 };
-            let weights: Vec<f64> = unknown_scales(&u, m).iter().map(|s| s.powi(-2)).collect();
+            let weights: Vec<f64> = scales.iter().map(|s| s.powi(-2)).collect();
             for i in 0..n + 2 {
                 u[i] += damping * step[i];
             }
@@ -563,7 +565,7 @@ impl<'a> Shooting<'a> {
                     return self.orbit_from(&u, lin, iteration);
                 }
                 let exact = self.newton_step(&u, &lin.g, &lin.jac, closing, iteration)?;
-                if scaled_size(&u, &exact, m) <= self.opts.tol {
+                if scaled_size(&exact, &unknown_scales(&u, m)) <= self.opts.tol {
                     return self.orbit_from(&u, lin, iteration);
                 }
                 pending = Some(lin);
